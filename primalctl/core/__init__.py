@@ -1,0 +1,1 @@
+"""Worlds, map formats, the collision model, the MAPF environment, datasets and path checks."""

@@ -1,0 +1,64 @@
+"""The collision model (docs/collision-model.md), written once in the native core and driven from here.
+
+``Occupancy`` holds where every agent stands as a map over the padded grid and applies simultaneous
+moves: a refused move leaves the agent in place and counts as a collision. The environment, the path
+validator and the expert's tests all go through this class.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from primalctl import _native
+from primalctl.core.grid import PaddedGrid
+
+
+@dataclass
+class MoveResult:
+    """Per-agent outcome of one joint move (arrays are reused by the next call)."""
+
+    collided: np.ndarray  # uint8 (N,): the agent tried to move and was refused
+    moved: np.ndarray  # uint8 (N,): the agent changed cell
+    refused: int  # number of agents refused by other agents (not counting walls)
+    rounds: int  # rounds the fixed point took
+
+
+class Occupancy:
+    """Agents' cells on a padded grid, with the map cell -> agent + 1 kept in step."""
+
+    def __init__(self, grid: PaddedGrid, cells: np.ndarray) -> None:
+        self.grid = grid
+        self.cells = np.array(cells, dtype=np.int64)
+        self.occ = grid.new_cell_map()
+        self._scratch = grid.new_cell_map()
+        n = len(self.cells)
+        self.occ.ravel()[self.cells] = np.arange(1, n + 1, dtype=np.int32)
+        self._collided = np.zeros(n, dtype=np.uint8)
+        self._moved = np.zeros(n, dtype=np.uint8)
+
+    @property
+    def num_agents(self) -> int:
+        return len(self.cells)
+
+    def positions(self) -> np.ndarray:
+        return self.grid.positions(self.cells)
+
+    def apply_actions(self, actions: np.ndarray) -> MoveResult:
+        """Move every agent by its action (0 stay, 2a+1 / 2a+2 = +1 / -1 along axis a)."""
+        actions = np.ascontiguousarray(actions, dtype=np.int64)
+        refused, rounds = _native.resolve_actions(
+            self.grid.blocked, self.grid.pad, self.occ, self._scratch, self.cells, actions,
+            self._collided, self._moved,
+        )
+        return MoveResult(self._collided, self._moved, refused, rounds)
+
+    def apply_targets(self, targets: np.ndarray) -> MoveResult:
+        """Move every agent towards a target cell (flat padded index); targets must be neighbours or stays."""
+        targets = np.ascontiguousarray(targets, dtype=np.int64)
+        refused, rounds = _native.resolve_targets(
+            self.grid.blocked, self.grid.pad, self.occ, self._scratch, self.cells, targets,
+            self._collided, self._moved,
+        )
+        return MoveResult(self._collided, self._moved, refused, rounds)

@@ -1,0 +1,118 @@
+"""The one world type for 2D and 3D: an obstacle grid plus agent starts and goals.
+
+Positions are integer array indices: (row, col) in 2D, (x, y, z) in 3D, so ``obstacles[tuple(p)]`` is the
+cell an agent stands on. Validation reports the first problem with the agent and cell it concerns.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from primalctl.core.grid import PaddedGrid
+from primalctl.errors import WorldError
+
+
+def _fmt(cell: np.ndarray) -> str:
+    return "(" + ", ".join(str(int(c)) for c in cell) + ")"
+
+
+@dataclass(frozen=True)
+class World:
+    """An obstacle grid (bool, (H, W) or (X, Y, Z)) and agents' starts and goals (int64, (N, D))."""
+
+    obstacles: np.ndarray
+    starts: np.ndarray
+    goals: np.ndarray
+    name: str = ""
+    _grid: list = field(default_factory=list, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        obstacles = np.ascontiguousarray(np.asarray(self.obstacles, dtype=bool))
+        if obstacles.ndim not in (2, 3):
+            raise WorldError(f"obstacle grid must be 2D or 3D, got shape {obstacles.shape}")
+        if min(obstacles.shape) < 1:
+            raise WorldError(f"obstacle grid has an empty axis: shape {obstacles.shape}")
+        object.__setattr__(self, "obstacles", obstacles)
+        for name in ("starts", "goals"):
+            arr = np.asarray(getattr(self, name))
+            if arr.size == 0:
+                arr = arr.reshape(0, obstacles.ndim)
+            if arr.ndim != 2 or arr.shape[1] != obstacles.ndim:
+                raise WorldError(
+                    f"{name} must have shape (N, {obstacles.ndim}) for a {obstacles.ndim}D world, got {arr.shape}"
+                )
+            if not np.issubdtype(arr.dtype, np.integer):
+                raise WorldError(f"{name} must be integer array indices, got dtype {arr.dtype}")
+            object.__setattr__(self, name, np.ascontiguousarray(arr, dtype=np.int64))
+        if self.starts.shape != self.goals.shape:
+            raise WorldError(f"starts {self.starts.shape} and goals {self.goals.shape} differ in shape")
+
+    @property
+    def dim(self) -> int:
+        return self.obstacles.ndim
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return self.obstacles.shape
+
+    @property
+    def num_agents(self) -> int:
+        return int(self.starts.shape[0])
+
+    @property
+    def density(self) -> float:
+        return float(self.obstacles.mean())
+
+    def padded(self, pad: int = 1) -> PaddedGrid:
+        """The obstacle grid padded for the native kernels (cached per padding)."""
+        for grid in self._grid:
+            if grid.pad == pad:
+                return grid
+        grid = PaddedGrid(self.obstacles, pad)
+        self._grid.append(grid)
+        return grid
+
+    def validate(self) -> World:
+        """Raise WorldError naming the first agent and cell at fault; return self when the world is sound."""
+        for name, cells in (("start", self.starts), ("goal", self.goals)):
+            _check_inside(self.obstacles, cells, name)
+            _check_unique(cells, name)
+        labels = self.padded().components()
+        s_lab = labels[tuple(self.starts.T)]
+        g_lab = labels[tuple(self.goals.T)]
+        bad = np.flatnonzero(s_lab != g_lab)
+        if bad.size:
+            i = int(bad[0])
+            raise WorldError(
+                f"agent {i}: goal {_fmt(self.goals[i])} is not reachable from its start {_fmt(self.starts[i])}; "
+                "draw goals from the start's connected region"
+            )
+        return self
+
+
+def _check_inside(obstacles: np.ndarray, cells: np.ndarray, name: str) -> None:
+    shape = np.asarray(obstacles.shape)
+    outside = np.flatnonzero(((cells < 0) | (cells >= shape)).any(axis=1))
+    if outside.size:
+        i = int(outside[0])
+        raise WorldError(f"agent {i}: {name} {_fmt(cells[i])} is outside the {tuple(obstacles.shape)} grid")
+    on_obstacle = np.flatnonzero(obstacles[tuple(cells.T)])
+    if on_obstacle.size:
+        i = int(on_obstacle[0])
+        raise WorldError(f"agent {i}: {name} {_fmt(cells[i])} is on an obstacle")
+
+
+def _check_unique(cells: np.ndarray, name: str) -> None:
+    if len(cells) < 2:
+        return
+    _, first, counts = np.unique(cells, axis=0, return_index=True, return_counts=True)
+    dup = np.flatnonzero(counts > 1)
+    if dup.size:
+        cell = cells[first[dup[0]]]
+        agents = np.flatnonzero((cells == cell).all(axis=1))
+        raise WorldError(
+            f"agents {int(agents[0])} and {int(agents[1])} share the {name} cell {_fmt(cell)}; "
+            f"every agent needs its own {name}"
+        )

@@ -1,0 +1,76 @@
+#include "collision.hpp"
+
+namespace primalctl {
+namespace {
+
+// Marks every mover that lies on a rotation cycle (follow pointer: the mover standing on my target).
+bool refuse_cycles(int64_t n, const int64_t* targets, const int32_t* occ, std::vector<uint8_t>& moving,
+                   std::vector<uint8_t>& refuse) {
+    std::vector<uint8_t> state(static_cast<size_t>(n), 0);  // 0 new, 1 on current walk, 2 finished
+    std::vector<int64_t> walk;
+    bool any = false;
+    for (int64_t s = 0; s < n; ++s) {
+        if (!moving[s] || state[s]) continue;
+        walk.clear();
+        int64_t i = s;
+        while (i >= 0 && moving[i] && state[i] == 0) {
+            state[i] = 1;
+            walk.push_back(i);
+            i = static_cast<int64_t>(occ[targets[i]]) - 1;
+        }
+        if (i >= 0 && moving[i] && state[i] == 1) {  // closed a loop: i .. end of walk is the cycle
+            bool in_cycle = false;
+            for (int64_t w : walk) {
+                if (w == i) in_cycle = true;
+                if (in_cycle) { refuse[w] = 1; any = true; }
+            }
+        }
+        for (int64_t w : walk) state[w] = 2;
+    }
+    return any;
+}
+
+}  // namespace
+
+ResolveResult resolve_moves(const Grid& g, int64_t n, int64_t* cells, const int64_t* targets, int32_t* occ,
+                            int32_t* cnt, uint8_t* collided, uint8_t* moved) {
+    ResolveResult res;
+    std::vector<uint8_t> moving(static_cast<size_t>(n)), refuse(static_cast<size_t>(n), 0);
+    for (int64_t i = 0; i < n; ++i) {
+        moved[i] = 0;
+        collided[i] = 0;
+        moving[i] = targets[i] != cells[i];
+        if (moving[i] && g.blocked[targets[i]]) {
+            moving[i] = 0;
+            collided[i] = 1;
+        }
+    }
+    for (;;) {
+        ++res.rounds;
+        bool any = false;
+        for (int64_t i = 0; i < n; ++i) ++cnt[moving[i] ? targets[i] : cells[i]];
+        for (int64_t i = 0; i < n; ++i) {
+            if (!moving[i]) continue;
+            if (cnt[targets[i]] > 1) { refuse[i] = 1; any = true; continue; }
+            int64_t j = static_cast<int64_t>(occ[targets[i]]) - 1;
+            if (j >= 0 && moving[j] && targets[j] == cells[i]) { refuse[i] = 1; any = true; }
+        }
+        for (int64_t i = 0; i < n; ++i) --cnt[moving[i] ? targets[i] : cells[i]];
+        if (!any) any = refuse_cycles(n, targets, occ, moving, refuse);
+        if (!any) break;
+        for (int64_t i = 0; i < n; ++i) {
+            if (refuse[i]) { moving[i] = 0; collided[i] = 1; refuse[i] = 0; ++res.refused; }
+        }
+    }
+    for (int64_t i = 0; i < n; ++i)
+        if (moving[i]) occ[cells[i]] = 0;
+    for (int64_t i = 0; i < n; ++i) {
+        if (!moving[i]) continue;
+        occ[targets[i]] = static_cast<int32_t>(i + 1);
+        cells[i] = targets[i];
+        moved[i] = 1;
+    }
+    return res;
+}
+
+}  // namespace primalctl

@@ -1,0 +1,35 @@
+// The one collision model of primalctl (docs/collision-model.md), used by the environment, the path
+// validator and, through `first_refusal`, the expert's checks.
+//
+// All agents move at once. A move is refused (the agent stays and counts a collision) when
+//   1. its target is blocked (obstacle or off the map);
+//   2. its target is claimed by another agent (one staying there, or another mover): every mover
+//      claiming that cell is refused;
+//   3. it swaps cells with another mover: both are refused;
+//   4. it belongs to a rotation cycle of three or more movers each entering the cell of the next: all
+//      of the cycle are refused.
+// Rules 2-4 are applied in rounds until nothing changes, each round judging every agent against the
+// state left by the previous round, so refusals propagate along chains of followers and the outcome
+// does not depend on agent order. A mover may follow another into the cell it leaves.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "grid.hpp"
+
+namespace primalctl {
+
+struct ResolveResult {
+    int64_t refused = 0;  // number of refused movers
+    int64_t rounds = 0;
+};
+
+// cells[n]: current padded cells, updated in place. targets[n]: intended cells (== cells for a stay).
+// occ: padded-volume map cell -> agent index + 1 (0 = free) for the current cells, updated in place.
+// cnt: padded-volume int32 scratch, all zero on entry and on exit.
+// collided[n], moved[n]: outputs (0/1).
+ResolveResult resolve_moves(const Grid& g, int64_t n, int64_t* cells, const int64_t* targets, int32_t* occ,
+                            int32_t* cnt, uint8_t* collided, uint8_t* moved);
+
+}  // namespace primalctl

@@ -1,0 +1,190 @@
+// Python bindings of the environment kernels (primalctl._native). Python validates; C++ computes with the
+// GIL released. Every array is C-contiguous; cells are flat indices of the padded grid.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+
+#include <nanobind/stl/optional.h>
+
+#include <optional>
+#include <string>
+
+#include "collision.hpp"
+#include "graph.hpp"
+#include "observe.hpp"
+
+namespace nb = nanobind;
+using namespace primalctl;
+
+template <typename T>
+using Arr = nb::ndarray<T, nb::c_contig, nb::device::cpu>;
+
+namespace primalctl {
+void bind_expert(nb::module_& m);  // defined by the expert's native core
+}
+
+namespace {
+
+Grid make_grid(const Arr<const uint8_t>& blocked, int64_t pad) {
+    size_t shape[3] = {1, 1, 1};
+    for (size_t a = 0; a < blocked.ndim() && a < 3; ++a) shape[a] = blocked.shape(a);
+    return Grid(blocked.data(), static_cast<int>(blocked.ndim()), shape, pad);
+}
+
+template <typename T>
+void require_size(const Arr<T>& a, int64_t n, const char* name) {
+    if (static_cast<int64_t>(a.size()) != n)
+        throw std::invalid_argument(std::string(name) + " has " + std::to_string(a.size()) + " elements, expected " +
+                                    std::to_string(n));
+}
+
+void require_cells(const Grid& g, const int64_t* cells, int64_t n, const char* name) {
+    for (int64_t i = 0; i < n; ++i)
+        if (!g.in_padded(cells[i])) throw std::invalid_argument(std::string(name) + " holds a cell outside the grid");
+}
+
+nb::tuple resolve(const Grid& g, Arr<int32_t> occ, Arr<int32_t> cnt, Arr<int64_t> cells, const int64_t* targets,
+                  Arr<uint8_t> collided, Arr<uint8_t> moved) {
+    const int64_t n = static_cast<int64_t>(cells.size());
+    require_size(occ, g.volume, "occupancy");
+    require_size(cnt, g.volume, "scratch");
+    require_size(collided, n, "collided");
+    require_size(moved, n, "moved");
+    ResolveResult r;
+    {
+        nb::gil_scoped_release release;
+        r = resolve_moves(g, n, cells.data(), targets, occ.data(), cnt.data(), collided.data(), moved.data());
+    }
+    return nb::make_tuple(r.refused, r.rounds);
+}
+
+nb::tuple resolve_actions(Arr<const uint8_t> blocked, int64_t pad, Arr<int32_t> occ, Arr<int32_t> cnt,
+                          Arr<int64_t> cells, Arr<const int64_t> actions, Arr<uint8_t> collided, Arr<uint8_t> moved) {
+    Grid g = make_grid(blocked, pad);
+    const int64_t n = static_cast<int64_t>(cells.size());
+    require_size(actions, n, "actions");
+    require_cells(g, cells.data(), n, "cells");
+    std::vector<int64_t> targets(static_cast<size_t>(n));
+    for (int64_t i = 0; i < n; ++i) {
+        check_action(actions.data()[i], g.n_actions(), i);
+        targets[i] = cells.data()[i] + g.action_offset(actions.data()[i]);
+    }
+    return resolve(g, occ, cnt, cells, targets.data(), collided, moved);
+}
+
+nb::tuple resolve_targets(Arr<const uint8_t> blocked, int64_t pad, Arr<int32_t> occ, Arr<int32_t> cnt,
+                          Arr<int64_t> cells, Arr<const int64_t> targets, Arr<uint8_t> collided, Arr<uint8_t> moved) {
+    Grid g = make_grid(blocked, pad);
+    const int64_t n = static_cast<int64_t>(cells.size());
+    require_size(targets, n, "targets");
+    require_cells(g, cells.data(), n, "cells");
+    require_cells(g, targets.data(), n, "targets");
+    return resolve(g, occ, cnt, cells, targets.data(), collided, moved);
+}
+
+void observe_py(Arr<const uint8_t> blocked, int64_t pad, int64_t radius, Arr<const int32_t> occ,
+                Arr<const int32_t> goal_owner, Arr<const int64_t> cells, Arr<const int64_t> goals,
+                std::optional<Arr<const int64_t>> prev, Arr<uint8_t> view, Arr<float> goal_vec, Arr<uint8_t> valid) {
+    Grid g = make_grid(blocked, pad);
+    ViewGeometry v(g, radius);
+    const int64_t n = static_cast<int64_t>(cells.size());
+    require_size(occ, g.volume, "occupancy");
+    require_size(goal_owner, g.volume, "goal map");
+    require_size(goals, n, "goals");
+    require_cells(g, cells.data(), n, "cells");
+    require_cells(g, goals.data(), n, "goals");
+    if (n == 0) return;
+    if (static_cast<int64_t>(view.size()) % (n * v.cells) != 0) throw std::invalid_argument("view buffer has a bad size");
+    const int64_t channels = static_cast<int64_t>(view.size()) / (n * v.cells);
+    if (channels < 4) throw std::invalid_argument("view buffer needs at least 4 channels");
+    require_size(goal_vec, n * (g.ndim + 1), "goal vector");
+    require_size(valid, n * g.n_actions(), "valid mask");
+    if (prev) {
+        require_size(*prev, n, "previous cells");
+        require_cells(g, prev->data(), n, "previous cells");
+    }
+    ObserveArgs a{occ.data(), goal_owner.data(), cells.data(), goals.data(), prev ? prev->data() : nullptr,
+                  n, channels, view.data(), goal_vec.data(), valid.data()};
+    nb::gil_scoped_release release;
+    observe(g, v, a);
+}
+
+void mark_views_py(Arr<const uint8_t> blocked, int64_t pad, int64_t radius, Arr<const int64_t> cells,
+                   Arr<const int64_t> marks, Arr<int32_t> scratch, Arr<uint8_t> view, int64_t ch0) {
+    Grid g = make_grid(blocked, pad);
+    ViewGeometry v(g, radius);
+    const int64_t n = static_cast<int64_t>(cells.size());
+    require_size(scratch, g.volume, "scratch");
+    require_cells(g, cells.data(), n, "cells");
+    if (n == 0) return;
+    const int64_t steps = static_cast<int64_t>(marks.size()) / n;
+    require_size(marks, n * steps, "marks");
+    for (size_t k = 0; k < marks.size(); ++k)
+        if (marks.data()[k] >= g.volume) throw std::invalid_argument("marks hold a cell outside the grid");
+    const int64_t channels = static_cast<int64_t>(view.size()) / (n * v.cells);
+    require_size(view, n * channels * v.cells, "view");
+    if (ch0 < 0 || ch0 + steps > channels) throw std::invalid_argument("prediction channels do not fit the view buffer");
+    nb::gil_scoped_release release;
+    mark_views(g, v, n, cells.data(), marks.data(), steps, scratch.data(), view.data(), channels, ch0);
+}
+
+void blocking_py(Arr<const uint8_t> blocked, int64_t pad, int64_t radius, Arr<const int32_t> occ,
+                 Arr<const int64_t> cells, Arr<const int64_t> goals, int64_t threshold, Arr<uint8_t> out) {
+    Grid g = make_grid(blocked, pad);
+    ViewGeometry v(g, radius);
+    const int64_t n = static_cast<int64_t>(cells.size());
+    require_size(occ, g.volume, "occupancy");
+    require_size(goals, n, "goals");
+    require_size(out, n, "out");
+    require_cells(g, cells.data(), n, "cells");
+    require_cells(g, goals.data(), n, "goals");
+    nb::gil_scoped_release release;
+    blocking(g, v, occ.data(), n, cells.data(), goals.data(), threshold, out.data());
+}
+
+int64_t label_components_py(Arr<const uint8_t> blocked, int64_t pad, Arr<int32_t> labels) {
+    Grid g = make_grid(blocked, pad);
+    require_size(labels, g.volume, "labels");
+    nb::gil_scoped_release release;
+    return label_components(g, labels.data());
+}
+
+void pair_distances_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> src, Arr<const int64_t> dst,
+                       Arr<int64_t> out) {
+    Grid g = make_grid(blocked, pad);
+    const int64_t n = static_cast<int64_t>(src.size());
+    require_size(dst, n, "destinations");
+    require_size(out, n, "out");
+    require_cells(g, src.data(), n, "sources");
+    require_cells(g, dst.data(), n, "destinations");
+    nb::gil_scoped_release release;
+    BfsWorkspace ws(g);
+    for (int64_t i = 0; i < n; ++i) out.data()[i] = ws.distance(src.data()[i], dst.data()[i], -1);
+}
+
+void distance_map_py(Arr<const uint8_t> blocked, int64_t pad, int64_t src, Arr<int32_t> out) {
+    Grid g = make_grid(blocked, pad);
+    require_size(out, g.volume, "out");
+    require_cells(g, &src, 1, "source");
+    nb::gil_scoped_release release;
+    BfsWorkspace ws(g);
+    ws.distance_map(src, out.data());
+}
+
+}  // namespace
+
+NB_MODULE(_native, m) {
+    m.doc() = "Native kernels of primalctl: collision model, observations, grid searches, expert planner.";
+    m.def("resolve_actions", &resolve_actions, "Apply one action per agent under the collision model.");
+    m.def("resolve_targets", &resolve_targets, "Apply one target cell per agent under the collision model.");
+    m.def("observe", &observe_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("radius"), nb::arg("occ"),
+          nb::arg("goal_owner"), nb::arg("cells"), nb::arg("goals"), nb::arg("prev").none(), nb::arg("view"),
+          nb::arg("goal_vec"), nb::arg("valid"), "Fill view channels 0-3, goal vectors and valid-action masks.");
+    m.def("mark_views", &mark_views_py, "Rasterise other agents' given cells into view channels.");
+    m.def("blocking", &blocking_py, "PRIMAL's blocking labels.");
+    m.def("label_components", &label_components_py, "Connected components of the free cells.");
+    m.def("pair_distances", &pair_distances_py, "Shortest distances between paired cells (-1 if unreachable).");
+    m.def("distance_map", &distance_map_py, "Distances from one cell to every cell (-1 if unreachable).");
+#ifdef PRIMALCTL_WITH_EXPERT
+    bind_expert(m);
+#endif
+}
