@@ -1,0 +1,1 @@
+"""Benchmarks behind ``primalctl bench``: each returns a plain dict, medians over repeats."""

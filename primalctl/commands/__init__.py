@@ -1,0 +1,1 @@
+"""Thin CLI commands: parse options, call one library function, print the result."""

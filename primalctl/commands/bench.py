@@ -1,0 +1,54 @@
+"""``primalctl bench``: the project's speed benchmarks (medians over repeats, peers side by side)."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+from rich.table import Table
+
+from primalctl.commands._common import console, print_json, reports_errors
+
+bench_app = typer.Typer(help="Speed benchmarks; each prints a table, or one JSON object with --json.",
+                        no_args_is_help=True)
+
+
+@bench_app.command("env")
+@reports_errors
+def bench_env(
+    dim: Annotated[int, typer.Option(help="2 or 3.")] = 2,
+    agents: Annotated[int, typer.Option(help="Agents in the team.")] = 1000,
+    size: Annotated[int, typer.Option(help="World side.")] = 256,
+    density: Annotated[float, typer.Option(help="Obstacle density.")] = 0.2,
+    steps: Annotated[int, typer.Option(help="Steps per repeat.")] = 100,
+    repeats: Annotated[int, typer.Option(help="Repeats; the median is reported.")] = 5,
+    seed: Annotated[int, typer.Option(help="Seed of the world and the random actions.")] = 0,
+    peers: Annotated[bool, typer.Option(help="Also measure POGEMA (2D) in the same run.")] = True,
+    pogema_python: Annotated[str | None, typer.Option(
+        help="Python of a virtual environment with pogema==1.4.0 (see `make peers`).")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+) -> None:
+    """Environment speed: agent-steps per second with random actions and full observations."""
+    from primalctl.bench.env_bench import run_env_bench
+    from primalctl.config import load_config
+    from primalctl.core.env_config import EnvConfig
+
+    load_config(EnvConfig, {"dim": dim, "num_agents": agents, "size": size, "density": density})
+    result = run_env_bench(dim, agents, size, density, steps, repeats, seed, peers, pogema_python)
+    if as_json:
+        print_json(result)
+        return
+    table = Table(title=f"bench env: {dim}D, {agents} agents, {size}^{dim}, density {density}")
+    for col in ("", "agent-steps/s", "ms/step", "reset s"):
+        table.add_column(col, justify="right")
+    table.add_row("primalctl", f"{result['agent_steps_per_s']:,.0f}", f"{result['ms_per_step']:.3f}",
+                  f"{result['reset_s']:.3f}")
+    peer = result.get("pogema")
+    if peer and peer.get("available"):
+        table.add_row(f"POGEMA {peer['version']}", f"{peer['agent_steps_per_s']:,.0f}", f"{peer['ms_per_step']:.3f}",
+                      f"{peer['reset_s']:.3f}")
+    console.print(table)
+    if "ratio_vs_pogema" in result:
+        console.print(f"primalctl / POGEMA: {result['ratio_vs_pogema']:.1f}x")
+    elif peer:
+        console.print(f"POGEMA not measured: {peer['reason']}")

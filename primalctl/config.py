@@ -1,0 +1,123 @@
+"""Strict typed configuration: frozen dataclasses loaded from plain dicts or YAML.
+
+``load_config(cls, data)`` rejects unknown keys and wrong types, and reports every problem at once with
+its key path (``rewards.collision: expected a number, got 'high'``). Each dataclass may define
+``_check(self) -> list[str]`` for value rules; its messages are collected the same way.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+
+from primalctl.errors import ConfigError
+
+T = TypeVar("T")
+
+
+def _type_name(tp: Any) -> str:
+    return {int: "an integer", float: "a number", bool: "true or false", str: "a string"}.get(tp, str(tp))
+
+
+def _convert(tp: Any, value: Any, path: str, errors: list[str]) -> Any:
+    origin = typing.get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        if isinstance(value, tp):
+            return value
+        if not isinstance(value, dict):
+            errors.append(f"{path}: expected a mapping, got {value!r}")
+            return None
+        return _build(tp, value, path + ".", errors)
+    if origin in (typing.Union, types.UnionType):
+        args = typing.get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        inner = [a for a in args if a is not type(None)]
+        return _convert(inner[0], value, path, errors)
+    if origin is typing.Literal:
+        choices = typing.get_args(tp)
+        if value not in choices:
+            errors.append(f"{path}: {value!r} is not one of {', '.join(map(repr, choices))}")
+        return value
+    if origin in (tuple, list):
+        if not isinstance(value, (list, tuple)):
+            errors.append(f"{path}: expected a list, got {value!r}")
+            return None
+        (item,) = typing.get_args(tp)[:1] or (Any,)
+        return tuple(_convert(item, v, f"{path}[{i}]", errors) for i, v in enumerate(value))
+    if tp is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if tp in (int, str, bool) and (type(value) is tp):
+        return value
+    if tp is Any:
+        return value
+    errors.append(f"{path}: expected {_type_name(tp)}, got {value!r}")
+    return None
+
+
+def _build(cls: type[T], data: dict, prefix: str, errors: list[str]) -> T:
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    for key in data:
+        if key not in fields:
+            close = ", ".join(sorted(fields))
+            errors.append(f"{prefix}{key}: unknown key (known keys: {close})")
+    kwargs = {}
+    before = len(errors)
+    for name in fields:
+        if name in data:
+            kwargs[name] = _convert(hints[name], data[name], prefix + name, errors)
+    if len(errors) > before:
+        return None  # type: ignore[return-value]
+    obj = cls(**kwargs)
+    check = getattr(obj, "_check", None)
+    if check is not None:
+        errors.extend(f"{prefix}{msg}" for msg in check())
+    return obj
+
+
+def load_config(cls: type[T], data: dict | None) -> T:
+    """Build ``cls`` from ``data``, raising ConfigError that lists every problem found."""
+    errors: list[str] = []
+    obj = _build(cls, dict(data or {}), "", errors)
+    if errors:
+        raise ConfigError("; ".join(errors))
+    return obj
+
+
+def load_yaml(cls: type[T], path: str | Path) -> T:
+    """Load ``cls`` from a YAML file (a mapping at the top level)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file {path} does not exist")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"config file {path} is not valid YAML: {str(exc).splitlines()[0]}") from exc
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file {path} must hold a mapping of keys, not {type(data).__name__}")
+    try:
+        return load_config(cls, data)
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from exc
+
+
+def to_dict(obj: Any) -> dict:
+    """The plain-dict form of a config dataclass (for YAML, JSON and checkpoints)."""
+    return dataclasses.asdict(obj)
+
+
+def replace(obj: T, **changes: Any) -> T:
+    """A validated copy of ``obj`` with ``changes`` (nested dataclasses given as dicts are merged)."""
+    data = to_dict(obj)
+    for key, value in changes.items():
+        if isinstance(value, dict) and isinstance(data.get(key), dict):
+            data[key] = {**data[key], **value}
+        else:
+            data[key] = to_dict(value) if dataclasses.is_dataclass(value) else value
+    return load_config(type(obj), data)

@@ -1,0 +1,181 @@
+"""The PRIMAL multi-agent pathfinding environment (2D and 3D) as one gymnasium environment.
+
+A single environment holds a whole team of N agents as arrays: ``step`` takes N actions at once
+(``MultiDiscrete``), moves everyone simultaneously under the collision model, and returns every agent's
+observation. The scalar reward is the team's total; per-agent rewards and the training signals are in
+``info``. By default each step returns fresh arrays (the Gymnasium contract); ``copy_obs=False`` returns
+the environment's own buffers, reused and overwritten by the next step (no allocation per step: what
+training, evaluation and the benchmark use).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from primalctl.config import load_config, to_dict
+from primalctl.core.collision import Occupancy
+from primalctl.core.env_config import EnvConfig
+from primalctl.core.generators import primal_world, random_world
+from primalctl.core.grid import PaddedGrid
+from primalctl.core.observation import ObservationSpec, Observer
+from primalctl.core.render import render_ansi, render_rgb
+from primalctl.core.world import World
+from primalctl.errors import ConfigError
+
+
+MAX_GOAL_DISTANCE = 1e6  # upper bound of the distance entry of the goal vector
+
+
+def _goal_bounds(n: int, dim: int) -> tuple[np.ndarray, np.ndarray]:
+    low = np.zeros((n, dim + 1), dtype=np.float32)
+    high = np.ones((n, dim + 1), dtype=np.float32)
+    low[:, :dim] = -1.0
+    high[:, dim] = MAX_GOAL_DISTANCE
+    return low, high
+
+
+class MAPFEnv(gym.Env):
+    """N agents on a 2D or 3D grid; see README "The environment" for keywords, spaces and ``info``."""
+
+    metadata = {"render_modes": ["ansi", "rgb_array"], "render_fps": 4}
+
+    def __init__(self, config: EnvConfig | dict | None = None, *, world: World | None = None,
+                 render_mode: str | None = None, copy_obs: bool = True, **overrides: Any) -> None:
+        base = to_dict(config) if isinstance(config, EnvConfig) else dict(config or {})
+        if world is not None:
+            overrides.setdefault("dim", world.dim)
+            overrides.setdefault("num_agents", world.num_agents)
+        self.config = load_config(EnvConfig, {**base, **overrides})
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ConfigError(f"render_mode {render_mode!r} is not one of {self.metadata['render_modes']}")
+        self.render_mode = render_mode
+        self.copy_obs = copy_obs
+        self._fixed_world = self._check_world(world.validate()) if world is not None else None
+        cfg = self.config
+        self.spec_obs = ObservationSpec(cfg.dim, cfg.view_size, cfg.pred_steps)
+        self.observer = Observer(self.spec_obs, cfg.num_agents)
+        n = cfg.num_agents
+        self.observation_space = spaces.Dict({
+            "view": spaces.Box(0, 1, (n,) + self.spec_obs.view_shape, dtype=np.uint8),
+            "goal": spaces.Box(*_goal_bounds(n, cfg.dim), dtype=np.float32),
+        })
+        self.action_space = spaces.MultiDiscrete(np.full(n, self.spec_obs.num_actions, dtype=np.int64))
+        self.world: World | None = None
+        self.steps = 0
+
+    # -- set-up --------------------------------------------------------------------------------------
+    def _check_world(self, world: World) -> World:
+        cfg = self.config
+        if world.dim != cfg.dim or world.num_agents != cfg.num_agents:
+            raise ConfigError(
+                f"world has {world.num_agents} agents in {world.dim}D, the environment expects "
+                f"{cfg.num_agents} in {cfg.dim}D; make the environment for this world"
+            )
+        return world
+
+    def _new_world(self) -> World:
+        cfg = self.config
+        if cfg.distribution == "primal":
+            return primal_world(self.np_random, cfg.dim, cfg.num_agents)
+        return random_world(self.np_random, cfg.dim, cfg.size, cfg.density, cfg.num_agents)
+
+    def _load(self, world: World) -> None:
+        self.world = world
+        self.grid = PaddedGrid(world.obstacles, self.observer.radius)
+        self.occ = Occupancy(self.grid, self.grid.cells(world.starts))
+        self.goal_cells = self.grid.cells(world.goals)
+        self.goal_owner = self.grid.new_cell_map()
+        self.goal_owner.ravel()[self.goal_cells] = np.arange(1, world.num_agents + 1, dtype=np.int32)
+        self.prev_cells = self.occ.cells.copy()
+        self.steps = 0
+
+    # -- gymnasium API ---------------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        options = options or {}
+        if "world" in options:
+            world = self._check_world(options["world"].validate())
+        elif self._fixed_world is not None:
+            world = self._fixed_world
+        else:
+            world = self._new_world()
+        self._load(world)
+        self._observe()
+        on_goal = self.occ.cells == self.goal_cells
+        n = self.config.num_agents
+        return self._obs(), self._info(np.zeros(n, np.float32), np.zeros(n, bool), on_goal)
+
+    def step(self, action):
+        if self.world is None:
+            raise RuntimeError("call reset() before step()")
+        cfg, rw = self.config, self.config.rewards
+        np.copyto(self.prev_cells, self.occ.cells)
+        result = self.occ.apply_actions(np.asarray(action, dtype=np.int64).reshape(-1))
+        self.steps += 1
+        collided = result.collided.astype(bool)
+        on_goal = self.occ.cells == self.goal_cells
+        rewards = np.where(
+            collided, rw.collision,
+            np.where(result.moved.astype(bool), rw.move, np.where(on_goal, rw.stay_on_goal, rw.stay_off_goal)),
+        ).astype(np.float32)
+        terminated = bool(on_goal.all())
+        if terminated:
+            rewards += np.float32(rw.finish)
+        truncated = not terminated and self.steps >= cfg.max_steps
+        self._observe()
+        return self._obs(), float(rewards.sum()), terminated, truncated, self._info(rewards, collided, on_goal)
+
+    def render(self):
+        if self.world is None or self.render_mode is None:
+            return None
+        positions = self.positions
+        if self.render_mode == "ansi":
+            return render_ansi(self.world.obstacles, positions, self.world.goals)
+        return render_rgb(self.world.obstacles, positions, self.world.goals)
+
+    # -- helpers -------------------------------------------------------------------------------------
+    def _observe(self) -> None:
+        prev = self.prev_cells if self.config.training else None
+        self.observer.observe(self.occ, self.goal_owner, self.goal_cells, prev)
+        if self.config.pred_steps:  # until predictions are given, the maps show agents standing still
+            still = np.repeat(self.occ.cells[:, None], self.config.pred_steps, axis=1)
+            self.observer.mark(self.occ, still, 4)
+
+    def _obs(self) -> dict:
+        view, goal = self.observer.view, self.observer.goal
+        if self.copy_obs:
+            view, goal = view.copy(), goal.copy()
+        return {"view": view, "goal": goal}
+
+    def _info(self, rewards: np.ndarray, collided: np.ndarray, on_goal: np.ndarray) -> dict:
+        valid = self.observer.valid.astype(bool)
+        info = {"rewards": rewards, "collisions": collided, "on_goal": on_goal, "valid_actions": valid,
+                "steps": self.steps}
+        if self.config.blocking:
+            info["blocking"] = self.observer.blocking(self.occ, self.goal_cells,
+                                                       self.config.blocking_threshold).astype(bool)
+        return info
+
+    @property
+    def positions(self) -> np.ndarray:
+        """(N, D) current positions (array indices)."""
+        return self.occ.positions()
+
+    def set_predictions(self, future_positions: np.ndarray) -> dict:
+        """Write predicted positions (N, K, D), K = pred_steps, into prediction channels 4..4+K-1.
+
+        Agent i's channel 4+k marks the cells of every other agent's position at prediction step k+1
+        that lie inside i's view. Returns the (updated) observation.
+        """
+        k = self.config.pred_steps
+        future = np.asarray(future_positions, dtype=np.int64)
+        if future.shape != (self.config.num_agents, k, self.config.dim):
+            raise ConfigError(
+                f"predictions have shape {future.shape}, expected ({self.config.num_agents}, {k}, {self.config.dim})"
+            )
+        self.observer.mark(self.occ, self.grid.cells(future), 4)
+        return self._obs()

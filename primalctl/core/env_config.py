@@ -1,0 +1,58 @@
+"""Typed configuration of the MAPF environment and its rewards (paper Table 1)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+from primalctl.core.generators import check_density
+from primalctl.errors import ConfigError
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    move: float = -0.3
+    stay_off_goal: float = -0.5
+    stay_on_goal: float = 0.0
+    collision: float = -2.0
+    finish: float = 20.0
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Environment settings; every field is also a keyword of ``gymnasium.make("primalctl/MAPF-v0")``."""
+
+    dim: int = 2
+    num_agents: int = 8
+    size: int = 10
+    density: float = 0.1
+    distribution: Literal["uniform", "primal"] = "uniform"
+    view_size: int = 11
+    max_steps: int = 256
+    pred_steps: int = 0
+    training: bool = False
+    blocking: bool = False
+    blocking_threshold: int = 10
+    rewards: RewardConfig = field(default_factory=RewardConfig)
+
+    def _check(self) -> list[str]:
+        problems = []
+        if self.dim not in (2, 3):
+            problems.append(f"dim: {self.dim} is not supported, use 2 or 3")
+        if self.num_agents < 1:
+            problems.append(f"num_agents: {self.num_agents} must be at least 1")
+        if self.size < 1:
+            problems.append(f"size: {self.size} must be at least 1")
+        try:
+            check_density(self.density)
+        except ConfigError as exc:
+            problems.append(f"density: {exc}")
+        if self.view_size < 3 or self.view_size % 2 == 0:
+            problems.append(f"view_size: {self.view_size} must be odd and at least 3")
+        if self.max_steps < 1:
+            problems.append(f"max_steps: {self.max_steps} must be at least 1")
+        if self.pred_steps < 0:
+            problems.append(f"pred_steps: {self.pred_steps} must be 0 or more")
+        if self.blocking_threshold < 0:
+            problems.append(f"blocking_threshold: {self.blocking_threshold} must be 0 or more")
+        return problems

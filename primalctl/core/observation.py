@@ -1,0 +1,85 @@
+"""Per-agent observations (paper section 5.1), computed for every agent at once into reused buffers.
+
+View channels (binary, side V = ``view_size``, centred on the agent, V x V in 2D, V x V x V in 3D):
+  0 obstacles (outside the world counts as obstacle), 1 other agents, 2 other agents' goals, 3 own goal
+  (projected onto the view border along the direction to the goal when it lies outside the view),
+  4 .. 4+K-1 prediction maps (PRIMALc): other agents' predicted cells at prediction steps 1..K.
+Goal vector: unit direction to the own goal (D numbers, zeros on the goal) and the Euclidean distance.
+Valid actions: stay always; a move is valid unless it enters an obstacle, leaves the map, enters a cell
+another agent stands on, or (training only) returns to the cell the agent left on the previous step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from primalctl import _native
+from primalctl.core.collision import Occupancy
+from primalctl.core.grid import action_count
+
+BASE_CHANNELS = 4
+CHANNEL_NAMES = ("obstacles", "agents", "agent_goals", "own_goal")
+
+
+@dataclass(frozen=True)
+class ObservationSpec:
+    """What a network needs to know about the observations it will be fed."""
+
+    dim: int
+    view_size: int
+    pred_steps: int = 0
+
+    @property
+    def channels(self) -> int:
+        return BASE_CHANNELS + self.pred_steps
+
+    @property
+    def view_shape(self) -> tuple[int, ...]:
+        return (self.channels,) + (self.view_size,) * self.dim
+
+    @property
+    def goal_size(self) -> int:
+        return self.dim + 1
+
+    @property
+    def num_actions(self) -> int:
+        return action_count(self.dim)
+
+    def to_dict(self) -> dict:
+        return {"dim": self.dim, "view_size": self.view_size, "pred_steps": self.pred_steps}
+
+
+class Observer:
+    """Owns the observation buffers of one team and fills them from an Occupancy."""
+
+    def __init__(self, spec: ObservationSpec, num_agents: int) -> None:
+        self.spec = spec
+        self.radius = spec.view_size // 2
+        self.view = np.zeros((num_agents,) + spec.view_shape, dtype=np.uint8)
+        self.goal = np.zeros((num_agents, spec.goal_size), dtype=np.float32)
+        self.valid = np.zeros((num_agents, spec.num_actions), dtype=np.uint8)
+        self._scratch: np.ndarray | None = None
+
+    def observe(self, occ: Occupancy, goal_owner: np.ndarray, goal_cells: np.ndarray,
+                prev_cells: np.ndarray | None) -> None:
+        """Fill channels 0-3, goal vectors and valid masks (prev_cells: apply the back-move rule)."""
+        grid = occ.grid
+        _native.observe(grid.blocked, grid.pad, self.radius, occ.occ, goal_owner, occ.cells, goal_cells,
+                        prev_cells, self.view, self.goal, self.valid)
+
+    def mark(self, occ: Occupancy, marks: np.ndarray, first_channel: int) -> None:
+        """Rasterise cells ``marks`` (N, K) of every agent into the views of the others, channels first..+K."""
+        grid = occ.grid
+        if self._scratch is None or self._scratch.shape != grid.blocked.shape:
+            self._scratch = grid.new_cell_map()
+        marks = np.ascontiguousarray(marks, dtype=np.int64)
+        _native.mark_views(grid.blocked, grid.pad, self.radius, occ.cells, marks, self._scratch, self.view,
+                           first_channel)
+
+    def blocking(self, occ: Occupancy, goal_cells: np.ndarray, threshold: int) -> np.ndarray:
+        out = np.zeros(occ.num_agents, dtype=np.uint8)
+        grid = occ.grid
+        _native.blocking(grid.blocked, grid.pad, self.radius, occ.occ, occ.cells, goal_cells, threshold, out)
+        return out

@@ -1,0 +1,247 @@
+"""The environment: Gymnasium contract, observations cell by cell, rewards, training signals."""
+
+import tracemalloc
+import warnings
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import primalctl.core  # noqa: F401  (registers primalctl/MAPF-v0)
+from primalctl.core.ascii import world_from_ascii
+from primalctl.core.env import MAPFEnv
+from primalctl.errors import ConfigError
+
+STAY, DOWN, UP, RIGHT, LEFT = range(5)
+
+
+@pytest.mark.parametrize("kwargs", [
+    dict(num_agents=4, size=8),
+    dict(num_agents=3, size=6, dim=3, pred_steps=2, training=True, blocking=True),
+    dict(num_agents=5, distribution="primal", view_size=7),
+])
+def test_check_env_passes_without_warnings(kwargs):
+    env = gymnasium.make("primalctl/MAPF-v0", **kwargs)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped)
+
+
+def test_spaces_follow_the_config():
+    env = MAPFEnv(num_agents=6, dim=3, view_size=5, pred_steps=2)
+    assert env.observation_space["view"].shape == (6, 6, 5, 5, 5)
+    assert env.observation_space["goal"].shape == (6, 4)
+    assert env.action_space.nvec.tolist() == [7] * 6
+
+
+def test_bad_keywords_are_reported_together():
+    with pytest.raises(ConfigError) as err:
+        MAPFEnv(dim=4, view_size=10, density=1.5, colour="red")
+    msg = str(err.value)
+    for part in ("colour: unknown key", "dim: 4 is not supported", "view_size: 10 must be odd", "density"):
+        assert part in msg
+
+
+def test_observation_cell_by_cell_with_border_padding_and_goal_in_view():
+    world = world_from_ascii("""
+    A.#
+    .b.
+    a.B
+    """)
+    env = MAPFEnv(world=world, view_size=3)
+    obs, info = env.reset()
+    view = obs["view"][0]  # agent A at (0, 0): its 3x3 view covers rows -1..1, cols -1..1
+    np.testing.assert_array_equal(view[0], [[1, 1, 1], [1, 0, 0], [1, 0, 0]])  # obstacles / outside
+    np.testing.assert_array_equal(view[1], np.zeros((3, 3)))  # B at (2, 2) is outside A's view
+    np.testing.assert_array_equal(view[2], [[0, 0, 0], [0, 0, 0], [0, 0, 1]])  # B's goal (1, 1)
+    np.testing.assert_array_equal(view[3], [[0, 0, 0], [0, 0, 0], [0, 1, 0]])  # own goal (2, 0) -> border
+    b = obs["view"][1]  # agent B at (2, 2)
+    np.testing.assert_array_equal(b[0], [[0, 0, 1], [0, 0, 1], [1, 1, 1]])
+    np.testing.assert_array_equal(b[3], [[1, 0, 0], [0, 0, 0], [0, 0, 0]])  # own goal (1, 1) in view
+    np.testing.assert_array_equal(b[2], np.zeros((3, 3)))  # A's goal (2, 0) is outside B's view
+    np.testing.assert_allclose(obs["goal"][0], [1.0, 0.0, 2.0])
+    np.testing.assert_allclose(obs["goal"][1], [-np.sqrt(0.5), -np.sqrt(0.5), np.sqrt(2)], rtol=1e-6)
+    np.testing.assert_array_equal(info["valid_actions"][0], [True, True, False, True, False])
+
+
+def test_far_goal_is_projected_onto_the_border_along_its_direction():
+    rows = ["A" + "." * 9, "." * 10, "." * 10, "." * 9 + "a"]
+    env = MAPFEnv(world=world_from_ascii("\n".join(rows)), view_size=5)
+    obs, _ = env.reset()
+    # goal offset (3, 9): scaled by radius 2 / 9 -> (0.67, 2) -> rounded (1, 2) -> view cell (3, 4)
+    own = obs["view"][0, 3]
+    assert own.sum() == 1 and own[3, 4] == 1
+
+
+def test_observation_in_3d_cell_by_cell():
+    world = world_from_ascii("""
+    A.
+    #.
+
+    .B
+    ..
+    """)  # A at (0,0,0), B at (0,1,1), obstacle at (1,0,0)
+    env = MAPFEnv(world=world, view_size=3)
+    obs, info = env.reset()
+    v = obs["view"][0]
+    assert v.shape == (4, 3, 3, 3)
+    # view index (u, w, l) <-> cell (0-1+u, 0-1+w, 0-1+l)
+    assert v[0][2, 1, 1] == 1  # obstacle (1,0,0)
+    assert v[0][1, 1, 1] == 0 and v[0][1, 2, 2] == 0
+    assert v[0][0].all() and v[0][:, 0].all() and v[0][:, :, 0].all()  # outside the world
+    assert v[1][1, 2, 2] == 1 and v[1].sum() == 1  # B
+    assert v[3][1, 1, 1] == 1  # own goal = own start (no goal drawn)
+    np.testing.assert_array_equal(info["valid_actions"][0], [True, False, False, True, False, True, False])
+
+
+def test_rewards_follow_table_1():
+    world = world_from_ascii("A...a\nB#..b")
+    env = MAPFEnv(world=world)
+    env.reset()
+    # A moves right (-0.3), B moves right into the wall (-2.0)
+    _, total, term, trunc, info = env.step([RIGHT, RIGHT])
+    np.testing.assert_allclose(info["rewards"], [-0.3, -2.0])
+    assert info["collisions"].tolist() == [False, True]
+    assert total == pytest.approx(-2.3) and not term and not trunc
+    # A stays off goal (-0.5), B stays (off goal, -0.5)
+    _, _, _, _, info = env.step([STAY, STAY])
+    np.testing.assert_allclose(info["rewards"], [-0.5, -0.5])
+
+
+def test_finish_bonus_and_termination():
+    env = MAPFEnv(world=world_from_ascii("Aa.b.B"))
+    env.reset()
+    _, _, term, _, info = env.step([RIGHT, LEFT])
+    assert not term
+    np.testing.assert_allclose(info["rewards"], [-0.3, -0.3])
+    _, _, term, _, info = env.step([STAY, LEFT])  # A stays on goal (0.0), B reaches its goal (-0.3), +20 each
+    assert term
+    np.testing.assert_allclose(info["rewards"], [20.0, 19.7])
+    assert info["on_goal"].all()
+
+
+def test_truncation_at_the_step_limit():
+    env = MAPFEnv(world=world_from_ascii("A..a"), max_steps=2)
+    env.reset()
+    assert env.step([STAY])[3] is False
+    _, _, term, trunc, _ = env.step([STAY])
+    assert trunc and not term
+
+
+def test_back_move_is_invalid_in_training_mode_only():
+    world = world_from_ascii("A...a")
+    for training, expected in ((True, False), (False, True)):
+        env = MAPFEnv(world=world, training=training)
+        env.reset()
+        _, _, _, _, info = env.step([RIGHT])
+        assert bool(info["valid_actions"][0, LEFT]) is expected
+        assert info["valid_actions"][0, STAY]
+
+
+def test_valid_mask_marks_occupied_cells_invalid():
+    env = MAPFEnv(world=world_from_ascii("AB.\n...\nab."))
+    _, info = env.reset()
+    assert info["valid_actions"][0].tolist() == [True, True, False, False, False]
+
+
+def test_blocking_label_only_when_asked():
+    # A sits on its goal in the only corridor cell between B and B's goal.
+    drawing = "B.A.b"
+    env = MAPFEnv(world=world_from_ascii(drawing))
+    _, info = env.reset()
+    assert "blocking" not in info
+    env = MAPFEnv(world=world_from_ascii(drawing), blocking=True)
+    _, info = env.reset()
+    assert info["blocking"].tolist() == [True, False]
+
+
+def test_blocking_needs_a_detour_longer_than_the_threshold():
+    drawing = """
+    B.A.b
+    .....
+    """
+    env = MAPFEnv(world=world_from_ascii(drawing), blocking=True)
+    _, info = env.reset()
+    assert info["blocking"].tolist() == [False, False]  # detour of 2 steps <= 10
+    env = MAPFEnv(world=world_from_ascii(drawing), blocking=True, blocking_threshold=1)
+    _, info = env.reset()
+    assert info["blocking"].tolist() == [True, False]
+
+
+def test_prediction_maps_mark_other_agents_in_view_only():
+    drawing = """
+    A.B......C
+    ..........
+    """
+    env = MAPFEnv(world=world_from_ascii(drawing), view_size=5, pred_steps=2)
+    obs, _ = env.reset()
+    np.testing.assert_array_equal(obs["view"][:, 4], obs["view"][:, 1])  # before predictions: standing still
+    future = np.array([[[1, 0], [1, 1]], [[0, 3], [0, 4]], [[0, 8], [0, 7]]])
+    obs = env.set_predictions(future)
+    a = obs["view"][0]
+    # A's view (radius 2) covers rows -2..2, cols -2..2: B's predictions (0,3) is inside? col 3 > 2: no.
+    assert a[4].sum() == 0 and a[5].sum() == 0
+    b = obs["view"][1]  # B at (0,2): view cols 0..4
+    assert b[4][3, 0] == 1 and b[4].sum() == 1  # A predicted at (1,0) at step 1
+    assert b[5][3, 1] == 1 and b[5].sum() == 1  # A at (1,1) at step 2; C (0,8)/(0,7) out of view
+    with pytest.raises(ConfigError, match="predictions have shape"):
+        env.set_predictions(future[:, :1])
+
+
+def test_same_seed_same_episode():
+    def episode(seed):
+        env = MAPFEnv(num_agents=6, size=12, density=0.2)
+        obs, _ = env.reset(seed=seed)
+        env.action_space.seed(seed)
+        frames = [obs["view"].copy()]
+        for _ in range(20):
+            obs, *_ = env.step(env.action_space.sample())
+            frames.append(obs["view"].copy())
+        return np.stack(frames), env.positions
+
+    f1, p1 = episode(3)
+    f2, p2 = episode(3)
+    f3, _ = episode(4)
+    np.testing.assert_array_equal(f1, f2)
+    np.testing.assert_array_equal(p1, p2)
+    assert not np.array_equal(f1, f3)
+
+
+def test_reset_with_a_world_of_the_wrong_team_is_an_error():
+    env = MAPFEnv(num_agents=2)
+    with pytest.raises(ConfigError, match="world has 1 agents in 2D, the environment expects 2 in 2D"):
+        env.reset(options={"world": world_from_ascii("A.a")})
+
+
+def test_steps_allocate_nothing_proportional_to_the_world():
+    env = MAPFEnv(num_agents=50, size=200, density=0.1, copy_obs=False)
+    env.reset(seed=0)
+    actions = np.random.default_rng(0).integers(0, 5, size=(30, 50))
+    env.step(actions[0])
+    tracemalloc.start()
+    for a in actions[1:]:
+        env.step(a)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert peak < 200 * 200 // 4  # far below one byte per cell of the 40,000-cell world
+
+
+def test_buffers_are_reused_without_copy_and_fresh_with_it():
+    env = MAPFEnv(num_agents=3, size=8, copy_obs=False)
+    o1, _ = env.reset(seed=0)
+    o2, *_ = env.step([0, 0, 0])
+    assert o1["view"] is o2["view"]
+    env = MAPFEnv(num_agents=3, size=8)
+    o1, _ = env.reset(seed=0)
+    o2, *_ = env.step([0, 0, 0])
+    assert o1["view"] is not o2["view"]
+
+
+def test_render_ansi():
+    env = MAPFEnv(world=world_from_ascii("A.a#"), render_mode="ansi")
+    env.reset()
+    assert env.render() == "A.a#\n"
+    rgb = MAPFEnv(world=world_from_ascii("A.a#"), render_mode="rgb_array")
+    rgb.reset()
+    assert rgb.render().shape == (8, 32, 3)
