@@ -24,6 +24,23 @@ def _type_name(tp: Any) -> str:
     return {int: "an integer", float: "a number", bool: "true or false", str: "a string"}.get(tp, str(tp))
 
 
+def _convert_scalar(tp: Any, value: Any, path: str, errors: list[str]) -> Any:
+    if tp is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if tp is Any or (tp in (int, str, bool) and type(value) is tp):
+        return value
+    errors.append(f"{path}: expected {_type_name(tp)}, got {value!r}")
+    return None
+
+
+def _convert_sequence(tp: Any, value: Any, path: str, errors: list[str]) -> Any:
+    if not isinstance(value, (list, tuple)):
+        errors.append(f"{path}: expected a list, got {value!r}")
+        return None
+    item = (typing.get_args(tp) or (Any,))[0]
+    return tuple(_convert(item, v, f"{path}[{i}]", errors) for i, v in enumerate(value))
+
+
 def _convert(tp: Any, value: Any, path: str, errors: list[str]) -> Any:
     origin = typing.get_origin(tp)
     if dataclasses.is_dataclass(tp):
@@ -37,27 +54,15 @@ def _convert(tp: Any, value: Any, path: str, errors: list[str]) -> Any:
         args = typing.get_args(tp)
         if value is None and type(None) in args:
             return None
-        inner = [a for a in args if a is not type(None)]
-        return _convert(inner[0], value, path, errors)
+        return _convert([a for a in args if a is not type(None)][0], value, path, errors)
     if origin is typing.Literal:
         choices = typing.get_args(tp)
         if value not in choices:
             errors.append(f"{path}: {value!r} is not one of {', '.join(map(repr, choices))}")
         return value
     if origin in (tuple, list):
-        if not isinstance(value, (list, tuple)):
-            errors.append(f"{path}: expected a list, got {value!r}")
-            return None
-        (item,) = typing.get_args(tp)[:1] or (Any,)
-        return tuple(_convert(item, v, f"{path}[{i}]", errors) for i, v in enumerate(value))
-    if tp is float and isinstance(value, (int, float)) and not isinstance(value, bool):
-        return float(value)
-    if tp in (int, str, bool) and (type(value) is tp):
-        return value
-    if tp is Any:
-        return value
-    errors.append(f"{path}: expected {_type_name(tp)}, got {value!r}")
-    return None
+        return _convert_sequence(tp, value, path, errors)
+    return _convert_scalar(tp, value, path, errors)
 
 
 def _build(cls: type[T], data: dict, prefix: str, errors: list[str]) -> T:

@@ -44,12 +44,26 @@ def reports_errors(fn: F) -> F:
 
 @contextmanager
 def progress_bar(description: str, total: int, *, transient: bool = False):
-    """A rich progress bar with count, elapsed and remaining time; yields an ``advance(n)`` callable."""
+    """A rich progress bar (count, elapsed, remaining) on stderr; yields ``advance(done)``.
+
+    The bar appears with the first update, so a command that fails during its checks prints only its
+    error line.
+    """
     columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                TextColumn("eta"), TimeRemainingColumn()]
-    with Progress(*columns, console=err_console, transient=transient) as progress:
-        task = progress.add_task(description, total=total)
-        yield lambda done: progress.update(task, completed=done)
+    progress = Progress(*columns, console=err_console, transient=transient)
+    task = progress.add_task(description, total=total)
+
+    def advance(done: int) -> None:
+        if not progress.live.is_started:
+            progress.start()
+        progress.update(task, completed=done)
+
+    try:
+        yield advance
+    finally:
+        if progress.live.is_started:
+            progress.stop()
 
 
 def print_json(obj: Any) -> None:

@@ -13,7 +13,7 @@ from primalctl.commands._common import console, reports_errors
 
 @reports_errors
 def demo(
-    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the demo's datasets and results.")] = Path("demo-out"),
+    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the demo's outputs.")] = Path("demo-out"),
     seed: Annotated[int, typer.Option(help="Seed of the generated worlds.")] = 0,
 ) -> None:
     """Run the pipeline on small 2D and 3D worlds and print a summary.

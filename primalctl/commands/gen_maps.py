@@ -23,10 +23,13 @@ def gen_maps(
         help="'uniform' (--size, --density) or 'primal': PRIMAL's training distribution "
         "(side 10/40/70 with p 0.5/0.25/0.25, density triangular on [0, 0.5], mode 0.33).")] = "uniform",
     agents: Annotated[int, typer.Option(help="Agents per world.")] = 16,
-    count: Annotated[int, typer.Option(help="Number of worlds to generate.")] = 10,
-    seed: Annotated[int, typer.Option(help="Seed; world k uses numpy default_rng([seed, k]).")] = 0,
-    map_file: Annotated[Path | None, typer.Option("--map", help="MovingAI .map or .3dmap file to place agents on.")] = None,
-    scen: Annotated[Path | None, typer.Option(help="MovingAI .scen file: its first --agents lines are the agents.")] = None,
+    count: Annotated[int | None, typer.Option(
+        help="Number of worlds to generate (default 10; 1 with --scen).")] = None,
+    seed: Annotated[int, typer.Option(help="Seed; world k is drawn from numpy default_rng((seed, k)).")] = 0,
+    map_file: Annotated[Path | None, typer.Option(
+        "--map", help="MovingAI .map or .3dmap file (or a shipped map's name) to place agents on.")] = None,
+    scen: Annotated[Path | None, typer.Option(
+        help="MovingAI .scen file: its first --agents lines are the agents.")] = None,
 ) -> None:
     """Generate worlds with agents, starts and goals into an HDF5 dataset (appends if it exists).
 
@@ -36,10 +39,12 @@ def gen_maps(
         "dim": dim, "size": size, "density": density, "distribution": distribution, "agents": agents,
         "map_path": str(map_file) if map_file else None, "scen_path": str(scen) if scen else None,
     })
+    count = count if count is not None else (1 if scen else 10)
     with progress_bar("generating worlds", count) as advance:
         summary = write_worlds(spec, count, seed, out, progress=advance)
     table = Table(title=f"gen-maps -> {summary.path}", show_header=False)
-    table.add_row("worlds written", f"{summary.count} (indices {summary.first_index}..{summary.first_index + summary.count - 1})")
+    last = summary.first_index + summary.count - 1
+    table.add_row("worlds written", f"{summary.count} (indices {summary.first_index}..{last})")
     table.add_row("worlds in dataset", str(summary.total_worlds))
     table.add_row("dimension", f"{summary.dims}D")
     table.add_row("agents per world", str(summary.agents))

@@ -1,6 +1,7 @@
 """Small worlds drawn as text, for tests, examples and bug reports.
 
-``#`` obstacle, ``.`` free, ``A``..``Z`` agent 0..25 start, ``a``..``z`` its goal. Rows are array axis 0, columns axis 1. 3D worlds are several 2D layers (axis 2 = layer index) separated
+``#`` obstacle, ``.`` free, ``A``..``Z`` agent 0..25 start, ``a``..``z`` its goal.
+Rows are array axis 0, columns axis 1. 3D worlds are several 2D layers (axis 2 = layer index) separated
 by a blank line. Agents without a drawn goal keep their start as goal.
 """
 

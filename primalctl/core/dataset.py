@@ -94,9 +94,11 @@ class Dataset:
 
     def record(self, index: int) -> WorldRecord:
         if not 0 <= index < len(self):
-            raise DatasetError(f"world {index} is not in {self.path}, which holds {len(self)} worlds (0..{len(self) - 1})")
+            raise DatasetError(
+                f"world {index} is not in {self.path}, which holds {len(self)} worlds (0..{len(self) - 1})")
         g = self._f[WORLDS][key(index)]
-        world = World(g["obstacles"][()].astype(bool), g["starts"][()], g["goals"][()], name=str(g.attrs.get("name", "")))
+        name = str(g.attrs.get("name", ""))
+        world = World(g["obstacles"][()].astype(bool), g["starts"][()], g["goals"][()], name=name)
         return WorldRecord(index, world, _decode_attrs(g.attrs))
 
     def world(self, index: int) -> World:

@@ -26,7 +26,6 @@ from primalctl.core.render import render_ansi, render_rgb
 from primalctl.core.world import World
 from primalctl.errors import ConfigError
 
-
 MAX_GOAL_DISTANCE = 1e6  # upper bound of the distance entry of the goal vector
 
 

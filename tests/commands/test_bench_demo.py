@@ -1,0 +1,36 @@
+"""`primalctl bench env` and `primalctl demo` run end to end (speed is measured, never asserted)."""
+
+import json
+
+from typer.testing import CliRunner
+
+from primalctl.cli import app
+
+runner = CliRunner()
+
+
+def test_bench_env_json_has_the_measurement():
+    res = runner.invoke(app, ["bench", "env", "--agents", "20", "--size", "16", "--steps", "5", "--repeats", "2",
+                              "--no-peers", "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.output)
+    assert data["agents"] == 20 and data["agent_steps_per_s"] > 0 and len(data["repeat_s"]) == 2
+
+
+def test_bench_env_3d_table():
+    res = runner.invoke(app, ["bench", "env", "--dim", "3", "--agents", "10", "--size", "8", "--steps", "3",
+                              "--repeats", "1"])
+    assert res.exit_code == 0, res.output
+    assert "agent-steps/s" in res.output
+
+
+def test_bench_env_bad_density():
+    res = runner.invoke(app, ["bench", "env", "--density", "2"])
+    assert res.exit_code == 2 and "density" in res.output
+
+
+def test_demo_runs_end_to_end(tmp_path):
+    res = runner.invoke(app, ["demo", "--out", str(tmp_path / "demo")])
+    assert res.exit_code == 0, res.output
+    assert "episodes solved" in res.output
+    assert (tmp_path / "demo" / "worlds-2d.h5").exists() and (tmp_path / "demo" / "worlds-3d.h5").exists()

@@ -1,0 +1,80 @@
+"""World validation messages and the generators' guarantees."""
+
+import numpy as np
+import pytest
+
+from primalctl.core.generators import place_agents, primal_params, random_obstacles, random_world
+from primalctl.core.world import World
+from primalctl.errors import ConfigError, WorldError
+
+
+def world(starts, goals, obstacles=None):
+    obs = np.zeros((4, 4), dtype=bool) if obstacles is None else obstacles
+    return World(obs, np.array(starts), np.array(goals))
+
+
+@pytest.mark.parametrize("starts, goals, message", [
+    ([[0, 4]], [[0, 0]], "agent 0: start (0, 4) is outside the (4, 4) grid"),
+    ([[0, 0]], [[-1, 0]], "agent 0: goal (-1, 0) is outside the (4, 4) grid"),
+    ([[1, 1]], [[0, 0]], "agent 0: start (1, 1) is on an obstacle"),
+    ([[0, 0], [0, 0]], [[3, 3], [2, 2]], "agents 0 and 1 share the start cell (0, 0)"),
+    ([[0, 0], [0, 1]], [[3, 3], [3, 3]], "agents 0 and 1 share the goal cell (3, 3)"),
+])
+def test_validation_names_agent_and_cell(starts, goals, message):
+    obstacles = np.zeros((4, 4), dtype=bool)
+    obstacles[1, 1] = True
+    with pytest.raises(WorldError) as err:
+        world(starts, goals, obstacles).validate()
+    assert str(err.value).startswith(message)
+
+
+def test_unreachable_goal_is_reported():
+    obstacles = np.zeros((3, 3), dtype=bool)
+    obstacles[:, 1] = True
+    with pytest.raises(WorldError, match=r"agent 0: goal \(0, 2\) is not reachable from its start \(0, 0\)"):
+        world([[0, 0]], [[0, 2]], obstacles).validate()
+
+
+def test_shape_mismatch():
+    with pytest.raises(WorldError, match=r"starts must have shape \(N, 2\)"):
+        World(np.zeros((3, 3), bool), np.zeros((2, 3), int), np.zeros((2, 3), int))
+
+
+def test_random_obstacles_have_the_exact_density():
+    grid = random_obstacles(np.random.default_rng(0), (20, 30), 0.25)
+    assert grid.shape == (20, 30) and grid.sum() == 150
+    assert random_obstacles(np.random.default_rng(0), (8, 8, 8), 0.1).sum() == 51
+
+
+def test_generated_goals_lie_in_the_start_region():
+    rng = np.random.default_rng(1)
+    for _ in range(30):
+        w = random_world(rng, 2, 12, 0.4, 10)
+        w.validate()
+        assert len({tuple(g) for g in w.goals}) == 10
+
+
+def test_3d_world_generation():
+    w = random_world(np.random.default_rng(0), 3, 8, 0.2, 12).validate()
+    assert w.shape == (8, 8, 8) and w.starts.shape == (12, 3)
+
+
+def test_primal_distribution_statistics():
+    rng = np.random.default_rng(0)
+    draws = [primal_params(rng) for _ in range(4000)]
+    sides = np.array([s for s, _ in draws])
+    dens = np.array([d for _, d in draws])
+    assert set(sides) == {10, 40, 70}
+    assert abs((sides == 10).mean() - 0.5) < 0.03 and abs((sides == 70).mean() - 0.25) < 0.03
+    assert dens.min() >= 0 and dens.max() <= 0.5
+    assert abs(dens.mean() - (0 + 0.33 + 0.5) / 3) < 0.01  # mean of a triangular distribution
+
+
+def test_too_many_agents():
+    with pytest.raises(WorldError, match="10 agents do not fit on 4 free cells"):
+        place_agents(np.random.default_rng(0), np.zeros((2, 2), bool), 10)
+
+
+def test_bad_density():
+    with pytest.raises(ConfigError, match="density 1.5 is outside"):
+        random_obstacles(np.random.default_rng(0), (4, 4), 1.5)
