@@ -1,0 +1,91 @@
+// Successor generation of a planner: rM*'s split expansion (sub-planners + individual policies) and
+// operator decomposition in the base case.
+#include <algorithm>
+
+#include "planner.hpp"
+
+namespace primalctl::expert {
+
+Status Planner::expand(int32_t v) {
+    if (colset_full(verts_[v].col, k_)) {
+        const Inter root{v, verts_[v].g, 0, verts_[v].g, verts_[v].h};
+        std::copy_n(table_.state(v), k_, buf_next_.begin());
+        od_extend(root, buf_next_.data());
+        return ctx_.budget.failure();
+    }
+    return expand_split(v);
+}
+
+Status Planner::expand_split(int32_t v) {
+    std::vector<Enc> from(table_.state(v), table_.state(v) + k_);
+    std::vector<Enc> next(from);
+    const ColSet col = verts_[v].col;
+    const Problem& pb = ctx_.pb;
+    for (int a = 0; a < k_; ++a)
+        if (col.empty() || col[a] < 0) next[a] = pb.policy(agents_[a], from[a]);
+    std::vector<int32_t> ids;
+    std::vector<Enc> sub_in, sub_out;
+    for (const auto& group : colset_groups(col)) {
+        ids.clear();
+        sub_in.clear();
+        for (int32_t a : group) {
+            ids.push_back(agents_[a]);
+            sub_in.push_back(from[a]);
+        }
+        sub_out.resize(group.size());
+        const Status st = ctx_.planner(ids).step(sub_in.data(), sub_out.data());
+        if (st == Status::no_solution) return Status::ok;  // a dead end: no successor
+        if (st != Status::ok) return st;
+        for (size_t i = 0; i < group.size(); ++i) next[group[i]] = sub_out[i];
+    }
+    ColSet phi;
+    if (ctx_.checker.check(k_, from.data(), next.data(), phi)) {
+        add_conflict(v, phi);
+        return ctx_.budget.failure();
+    }
+    int32_t cost = 0;
+    for (int a = 0; a < k_; ++a) cost += enc_parked(next[a]) ? 0 : 1;
+    add_successor(v, next.data(), verts_[v].g + cost);
+    return ctx_.budget.failure();
+}
+
+void Planner::od_extend(const Inter& in, const Enc* partial) {
+    const Problem& pb = ctx_.pb;
+    const int d = in.depth;
+    const int agent = agents_[d];
+    std::vector<Enc> from(table_.state(in.root), table_.state(in.root) + k_);
+    std::vector<Enc> buf(partial, partial + k_);
+    Enc opts[8];
+    const int n = pb.options(agent, from[d], opts);
+    const int32_t h_old = pb.h(agent, from[d]);
+    for (int i = 0; i < n; ++i) {
+        buf[d] = opts[i];
+        if (od_conflict(k_, d, from.data(), buf.data()) >= 0) continue;
+        const int32_t g = in.g + (enc_parked(opts[i]) ? 0 : 1);
+        if (d + 1 == k_) {
+            add_successor(in.root, buf.data(), g);
+        } else {
+            const Inter child{in.root, in.root_g, d + 1, g, in.h - h_old + pb.h(agent, opts[i])};
+            push_inter(child, buf.data());
+        }
+    }
+}
+
+void Planner::add_successor(int32_t v, const Enc* next, int32_t g_new) {
+    const int32_t u = vertex(next);
+    if (verts_[u].dead) return;
+    touch(u);
+    auto& back = verts_[u].back;
+    if (std::find(back.begin(), back.end(), v) == back.end()) {
+        back.push_back(v);
+        ctx_.budget.charge(static_cast<int64_t>(sizeof(int32_t)));
+    }
+    if (!verts_[u].col.empty()) backprop(v, u);
+    if (g_new < verts_[u].g) {
+        verts_[u].g = g_new;
+        verts_[u].parent = v;
+        push(u);
+    }
+}
+
+}  // namespace primalctl::expert

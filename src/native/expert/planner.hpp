@@ -1,0 +1,106 @@
+// One (sub-)planner of recursive M* with operator decomposition (ODrM*), over a fixed set of agents.
+//
+// A planner searches the joint space of its agents with A* ranked by g + w*h. At a vertex whose collision
+// set is one group holding all its agents it expands with operator decomposition (one agent's move at a
+// time, through intermediate nodes). Otherwise every group of the collision set asks the sub-planner of
+// exactly those agents (shared cache in the Context, keyed by global agent ids) for its next step, and
+// the agents outside every group follow their individual policies. A conflicting successor adds its
+// conflict to the collision set and back-propagates it to every predecessor (each vertex's
+// back-propagation set), re-opening them. Found paths are cached as forward pointers with the exact
+// remaining cost, so later queries from any vertex on a cached path answer at once.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <queue>
+#include <vector>
+
+#include "colset.hpp"
+#include "conflicts.hpp"
+#include "problem.hpp"
+#include "state_table.hpp"
+
+namespace primalctl::expert {
+
+struct Context;
+
+class Planner {
+public:
+    Planner(Context& ctx, std::vector<int32_t> agents);
+
+    int size() const { return k_; }
+    // The next joint state of this planner's agents after `state` along its cached path (searching for
+    // one when there is none yet); `out` gets k encodings.
+    Status step(const Enc* state, Enc* out);
+    // The whole cached path from `state` to the goal (states appended to `path`) and its cost.
+    Status plan(const Enc* state, std::vector<Enc>& path, int64_t* cost);
+
+private:
+    struct Vertex {
+        int32_t g = 0, h = 0, parent = -1;
+        uint32_t search = 0, version = 0;
+        int32_t fwd = -1, ctg = 0;  // cached path: next vertex and its remaining cost
+        bool goal = false, dead = false;
+        ColSet col;                 // collision set (persists across searches)
+        std::vector<int32_t> back;  // back-propagation set of the current search
+    };
+    struct Inter {  // an operator-decomposition node: agents [0, depth) have moved
+        int32_t root, root_g, depth, g, h;
+    };
+    struct Entry {
+        double f;
+        int32_t h;
+        uint32_t seq;
+        int32_t id;  // >= 0: vertex; < 0: intermediate ~id
+        uint32_t version;
+        bool operator<(const Entry& o) const {  // priority_queue pops the largest: invert
+            if (f != o.f) return f > o.f;
+            if (h != o.h) return h > o.h;
+            return seq < o.seq;
+        }
+    };
+
+    int32_t vertex(const Enc* s);
+    void touch(int32_t v);
+    void push(int32_t v);
+    void push_inter(const Inter& in, const Enc* partial);
+    Status search(int32_t start);
+    void reset_open();
+    void cache_path(int32_t u);
+
+    Status expand(int32_t v);
+    Status expand_split(int32_t v);
+    void od_extend(const Inter& in, const Enc* partial);
+    void add_successor(int32_t v, const Enc* next, int32_t g_new);
+    void add_conflict(int32_t v, const ColSet& phi);
+    void backprop(int32_t to, int32_t from);
+    void grow_col(int32_t v, const ColSet& src);
+
+    Context& ctx_;
+    std::vector<int32_t> agents_;  // global ids, ascending
+    int k_;
+    StateTable table_;
+    std::vector<Vertex> verts_;
+    std::priority_queue<Entry> open_;
+    std::vector<Inter> inters_;
+    std::vector<Enc> inter_states_;
+    uint32_t search_ = 0, seq_ = 0;
+    int64_t transient_bytes_ = 0;  // open list and intermediates of the current search
+    std::vector<std::pair<int32_t, int32_t>> work_;  // back-propagation worklist
+    std::vector<Enc> buf_from_, buf_next_, buf_sub_in_, buf_sub_out_;
+};
+
+// Everything one solve shares: the problem, the budget, the inflation and the cache of sub-planners.
+struct Context {
+    Context(const Problem& problem, Budget& budget_, double inflation);
+    Planner& planner(const std::vector<int32_t>& global_ids);
+
+    const Problem& pb;
+    Budget& budget;
+    double w;
+    ConflictChecker checker;
+    std::map<std::vector<int32_t>, std::unique_ptr<Planner>> planners;
+};
+
+}  // namespace primalctl::expert

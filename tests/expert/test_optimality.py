@@ -1,0 +1,57 @@
+"""Inflation 1.0 gives the optimum of the brute-force oracle; inflation w stays within w times it."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from primalctl.core.generators import random_world
+from primalctl.core.paths import validate_paths
+from primalctl.core.world import World
+from primalctl.expert import solve
+
+
+def small_worlds(seed: int, count: int, dim: int):
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < count:
+        size = int(rng.integers(3, 7)) if dim == 2 else int(rng.integers(2, 5))
+        density = float(rng.choice([0.0, 0.15, 0.3]))
+        agents = int(rng.integers(2, 5 if dim == 2 else 4))
+        try:
+            out.append(random_world(rng, dim, size, density, agents))
+        except Exception:  # too many agents for the free cells: draw again
+            continue
+    return out
+
+
+def check(world: World, sol, bound: float, optimum: int | None) -> None:
+    if optimum is None:
+        assert sol.status == "no_solution"
+        return
+    assert sol.status == "solved", sol
+    report = validate_paths(world, sol.paths)
+    assert report.valid, report.problem
+    assert report.sum_of_costs == sol.sum_of_costs
+    assert report.makespan == sol.makespan
+    assert optimum <= sol.sum_of_costs <= bound * optimum + 1e-9
+
+
+@pytest.mark.parametrize("dim,seed", [(2, 1), (2, 2), (2, 3), (3, 4)])
+def test_matches_brute_force(oracle, dim, seed):
+    for world in small_worlds(seed, 25, dim):
+        opt = oracle(world.obstacles, world.starts, world.goals)
+        for w in (1.0, 1.5, 3.0):
+            sol = solve(world.obstacles, world.starts, world.goals, inflation=w, time_limit=10.0)
+            check(world, sol, w, opt)
+            if w == 1.0 and opt is not None:
+                assert sol.sum_of_costs == opt, (world, opt, sol.sum_of_costs)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(10, 20))
+def test_matches_brute_force_many(oracle, seed):
+    for world in small_worlds(seed, 40, 2 if seed % 3 else 3):
+        opt = oracle(world.obstacles, world.starts, world.goals)
+        for w in (1.0, 2.0):
+            check(world, solve(world.obstacles, world.starts, world.goals, inflation=w), w, opt)
