@@ -73,15 +73,16 @@ void Planner::od_extend(const Inter& in, const Enc* partial) {
 
 void Planner::add_successor(int32_t v, const Enc* next, int32_t g_new) {
     const int32_t u = vertex(next);
-    if (verts_[u].dead) return;
     touch(u);
     auto& back = verts_[u].back;
     if (std::find(back.begin(), back.end(), v) == back.end()) {
         back.push_back(v);
         ctx_.budget.charge(static_cast<int64_t>(sizeof(int32_t)));
     }
+    // A dead successor (no plan from it) still hands its collision set back: that is how its
+    // predecessors learn which agents must branch to avoid it.
     if (!verts_[u].col.empty()) backprop(v, u);
-    if (g_new < verts_[u].g) {
+    if (!verts_[u].dead && g_new < verts_[u].g) {
         verts_[u].g = g_new;
         verts_[u].parent = v;
         push(u);
