@@ -43,6 +43,16 @@ class WorldRecord:
     attrs: dict[str, Any]
 
 
+@dataclass(frozen=True)
+class SolutionRecord:
+    """An expert result for world ``index``: ``paths`` (T+1, N, D) when status is "solved", else None."""
+
+    index: int
+    status: str
+    paths: np.ndarray | None
+    attrs: dict[str, Any]
+
+
 def _check_schema(f: h5py.File, path: Path) -> None:
     schema = f.attrs.get("schema")
     if schema != SCHEMA:
@@ -108,6 +118,20 @@ class Dataset:
         for i in range(len(self)):
             yield self.record(i)
 
+    def solution(self, index: int) -> SolutionRecord | None:
+        """The stored expert result of world ``index``, or None if it has none yet."""
+        return read_solution(self._f, index)
+
+    def solution_status(self, index: int) -> str | None:
+        """The status of world ``index``'s stored result (without reading its paths), or None."""
+        if SOLUTIONS not in self._f or key(index) not in self._f[SOLUTIONS]:
+            return None
+        status = self._f[SOLUTIONS][key(index)].attrs.get("status", "")
+        return status.decode() if isinstance(status, bytes) else str(status)
+
+    def solution_indices(self) -> set[int]:
+        return {int(k) for k in self._f[SOLUTIONS]} if SOLUTIONS in self._f else set()
+
     def runs(self) -> list[dict[str, Any]]:
         if RUNS not in self._f:
             return []
@@ -142,19 +166,33 @@ def _encode_attrs(target: h5py.AttributeManager, attrs: dict[str, Any]) -> None:
             target[k] = v
 
 
-class DatasetWriter:
-    """Appends to a dataset through a temporary copy, renamed over the original on success."""
+def read_solution(f: h5py.File, index: int) -> SolutionRecord | None:
+    if SOLUTIONS not in f or key(index) not in f[SOLUTIONS]:
+        return None
+    g = f[SOLUTIONS][key(index)]
+    attrs = _decode_attrs(g.attrs)
+    paths = g["paths"][()].astype(np.int64) if "paths" in g else None
+    return SolutionRecord(index, str(attrs.get("status", "")), paths, attrs)
 
-    def __init__(self, path: str | Path) -> None:
+
+class DatasetWriter:
+    """Appends to a dataset through a temporary copy, renamed over the original on success.
+
+    ``template``: start from a copy of another dataset instead (the target must not exist yet).
+    """
+
+    def __init__(self, path: str | Path, template: str | Path | None = None) -> None:
         self.path = Path(path)
+        self.template = Path(template) if template is not None else None
         self.tmp = self.path.with_name(f".{self.path.name}.{os.getpid()}.tmp")
         self._f: h5py.File | None = None
 
     def __enter__(self) -> DatasetWriter:
-        if self.path.exists():
-            with _open_h5(self.path, "r") as f:
-                _check_schema(f, self.path)
-            shutil.copyfile(self.path, self.tmp)
+        source = self.template or (self.path if self.path.exists() else None)
+        if source is not None:
+            with _open_h5(source, "r") as f:
+                _check_schema(f, source)
+            shutil.copyfile(source, self.tmp)
             self._f = _open_h5(self.tmp, "a")
         else:
             if not self.path.parent.exists():
@@ -189,6 +227,21 @@ class DatasetWriter:
         index = len(runs)
         _encode_attrs(runs.create_group(key(index)).attrs, attrs)
         return index
+
+    def set_attrs(self, attrs: dict[str, Any]) -> None:
+        _encode_attrs(self.file.attrs, attrs)
+
+    def put_solution(self, index: int, paths: np.ndarray | None, attrs: dict[str, Any]) -> None:
+        """Store (or replace) the expert result of world ``index``."""
+        sols = self.file.require_group(SOLUTIONS)
+        name = key(index)
+        if name in sols:
+            del sols[name]
+        g = sols.create_group(name)
+        if paths is not None:
+            dtype = np.int16 if paths.size == 0 or int(np.abs(paths).max()) < 2**15 else np.int32
+            g.create_dataset("paths", data=paths.astype(dtype), chunks=True, **_COMPRESS)
+        _encode_attrs(g.attrs, attrs)
 
     def add_world(self, world: World, attrs: dict[str, Any]) -> int:
         worlds = self.file.require_group(WORLDS)
