@@ -20,7 +20,8 @@ from primalctl.airsim.client import ClientFactory, close_client, make_client, on
 from primalctl.airsim.errors import FlightError
 from primalctl.airsim.plan import DronePlan, FlightPlan
 
-CONTROL_TIMEOUT = 120.0  # seconds for takeoff, climb and landing requests
+CONTROL_TIMEOUT = 120.0  # seconds for takeoff and landing requests
+TAKEOFF_HEIGHT = 3.0  # metres SimpleFlight climbs on takeoff
 
 
 @dataclass(frozen=True)
@@ -65,8 +66,10 @@ def fly(
     factory = client_factory or make_client
     probe(host, port, connect_timeout, factory)
     timeout = float(step_timeout or default_step_timeout(plan))
-    flight = _Flight(plan, factory(host, port, timeout), factory(host, port, CONTROL_TIMEOUT), timeout,
-                     tolerance if tolerance is not None else 0.4 * plan.frame.cell_size, progress)
+    clients = _Clients(factory(host, port, timeout), factory(host, port, climb_timeout(plan, timeout)),
+                       factory(host, port, CONTROL_TIMEOUT))
+    flight = _Flight(plan, clients, timeout, tolerance if tolerance is not None else 0.4 * plan.frame.cell_size,
+                     progress)
     try:
         return flight.run()
     except _Failure as failure:
@@ -76,8 +79,23 @@ def fly(
         flight.land_all()
         raise
     finally:
-        close_client(flight.mover)
-        close_client(flight.control)
+        for client in (clients.mover, clients.climber, clients.control):
+            close_client(client)
+
+
+@dataclass(frozen=True)
+class _Clients:
+    """One connection per timeout: lock-step moves, the climb to the starts, takeoff and landing."""
+
+    mover: Any
+    climber: Any
+    control: Any
+
+
+def climb_timeout(plan: FlightPlan, step_timeout: float) -> float:
+    """The climb from takeoff height (about 3 m) to the start cells may be far longer than one step."""
+    highest = max((abs(float(d.local[0, 2])) for d in plan.drones), default=0.0)
+    return step_timeout + (highest + TAKEOFF_HEIGHT) / plan.velocity
 
 
 def _describe(failure: _Failure, plan: FlightPlan, landed: list[str], connected: bool) -> str:
@@ -94,9 +112,10 @@ def _describe(failure: _Failure, plan: FlightPlan, landed: list[str], connected:
 
 
 class _Flight:
-    def __init__(self, plan: FlightPlan, mover: Any, control: Any, timeout: float, tolerance: float,
+    def __init__(self, plan: FlightPlan, clients: _Clients, timeout: float, tolerance: float,
                  progress: Callable[[FlightEvent], None] | None) -> None:
-        self.plan, self.mover, self.control = plan, mover, control
+        self.plan, self.clients = plan, clients
+        self.mover, self.control = clients.mover, clients.control
         self.timeout, self.tolerance = timeout, tolerance
         self.progress = progress or (lambda event: None)
         self.moves = 0
@@ -129,7 +148,7 @@ class _Flight:
         """Send every moving drone its step-t waypoint, then wait for all of them and the step duration."""
         begin = time.monotonic()
         moving = [d for d in self.plan.drones if d.moves_at(t)]
-        client = self.control if t == 0 else self.mover  # the climb to the starts may take long
+        client = self.clients.climber if t == 0 else self.mover  # the climb to the starts may take long
         futures = [(d, self.send(client, d, t)) for d in moving]
         what = "climbing to its start cell" if t == 0 else "flying to its next cell"
         for d, future in futures:
@@ -144,7 +163,7 @@ class _Flight:
 
     def send(self, client: Any, d: DronePlan, t: int) -> Any:
         x, y, z = (float(v) for v in d.local[t])
-        limit = CONTROL_TIMEOUT if client is self.control else self.timeout
+        limit = climb_timeout(self.plan, self.timeout) if t == 0 else self.timeout
         self.moves += 1
         return client.moveToPositionAsync(x, y, z, float(self.plan.velocity), timeout_sec=float(limit),
                                           vehicle_name=d.name)

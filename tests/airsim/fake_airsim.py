@@ -116,7 +116,9 @@ class FakeAirSim:
         if delay <= 0:
             self._reply(conn, send_lock, msgid, None, result() if callable(result) else result)
             return
-        timer = threading.Timer(delay, lambda: self._reply(conn, send_lock, msgid, None, result()))
+        timer = threading.Timer(
+            delay, lambda: self._reply(conn, send_lock, msgid, None, result() if callable(result) else result)
+        )
         timer.daemon = True
         timer.start()
 
