@@ -53,5 +53,7 @@ def _blocked_climbs(world: World, starts: np.ndarray) -> list[str]:
     for n, (i, j, k) in enumerate(starts):
         below = np.flatnonzero(world.obstacles[i, j, :k])
         if below.size:
-            notes.append(f"{drone_name(n)} climbs through the obstacle ({i}, {j}, {int(below[0])}) to its start cell")
+            notes.append(
+                f"{drone_name(n)} climbs through the obstacle ({i}, {j}, {int(below[0])}) to its start cell"
+            )
     return notes

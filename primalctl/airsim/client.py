@@ -21,7 +21,8 @@ def make_client(host: str, port: int, timeout: float) -> Any:
         import cosysairsim
     except ImportError as err:
         raise ClientNotInstalled(
-            f'the AirSim client is missing ({err.name}); pip install "primalctl[airsim]" (it brings cosysairsim)'
+            f"the AirSim client is missing ({err.name}); "
+            'pip install "primalctl[airsim]" (it brings cosysairsim)'
         ) from None
     return cosysairsim.MultirotorClient(ip=host, port=int(port), timeout_value=max(1, math.ceil(timeout) - 1))
 

@@ -94,7 +94,9 @@ def _check_replaceable(out: Path) -> None:
     if out.is_dir():
         foreign = sorted(p.name for p in out.iterdir() if p.name not in EXPORT_FILES)
         if foreign:
-            raise ExportError(f"--out {out} holds other files ({', '.join(foreign[:3])}); give an empty or new folder")
+            raise ExportError(
+                f"--out {out} holds other files ({', '.join(foreign[:3])}); give an empty or new folder"
+            )
 
 
 def _swap_in(tmp: Path, out: Path) -> None:

@@ -66,15 +66,21 @@ def fly(
     factory = client_factory or make_client
     probe(host, port, connect_timeout, factory)
     timeout = float(step_timeout or default_step_timeout(plan))
-    clients = _Clients(factory(host, port, timeout), factory(host, port, climb_timeout(plan, timeout)),
-                       factory(host, port, CONTROL_TIMEOUT))
-    flight = _Flight(plan, clients, timeout, tolerance if tolerance is not None else 0.4 * plan.frame.cell_size,
-                     progress)
+    clients = _Clients(
+        factory(host, port, timeout),
+        factory(host, port, climb_timeout(plan, timeout)),
+        factory(host, port, CONTROL_TIMEOUT),
+    )
+    flight = _Flight(
+        plan, clients, timeout, tolerance if tolerance is not None else 0.4 * plan.frame.cell_size, progress
+    )
     try:
         return flight.run()
     except _Failure as failure:
         landed = flight.land_all()
-        raise FlightError(_describe(failure, plan, landed, reachable(host, port, connect_timeout, factory))) from None
+        raise FlightError(
+            _describe(failure, plan, landed, reachable(host, port, connect_timeout, factory))
+        ) from None
     except BaseException:
         flight.land_all()
         raise
@@ -101,19 +107,31 @@ def climb_timeout(plan: FlightPlan, step_timeout: float) -> float:
 def _describe(failure: _Failure, plan: FlightPlan, landed: list[str], connected: bool) -> str:
     where = f"{failure.drone} at step {failure.step} of {plan.num_steps - 1}"
     if not connected:
-        return (f"lost the connection to the simulator while {failure.what} ({where}: {failure.reason}); "
-                "the drones could not be landed; restart the simulator and fly again")
+        return (
+            f"lost the connection to the simulator while {failure.what} ({where}: {failure.reason}); "
+            "the drones could not be landed; restart the simulator and fly again"
+        )
     others = f"landed {len(landed)} of {len(plan.drones)} drones"
     if failure.step < 0:
-        return (f"{failure.drone} failed while {failure.what} ({failure.reason}); {others}; copy the exported "
-                "settings.json into place and restart the simulator")
-    return (f"{failure.drone} failed while {failure.what} (step {failure.step}: {failure.reason}); {others}; "
-            "check the scene for obstacles at that cell or raise --step-timeout")
+        return (
+            f"{failure.drone} failed while {failure.what} ({failure.reason}); {others}; copy the exported "
+            "settings.json into place and restart the simulator"
+        )
+    return (
+        f"{failure.drone} failed while {failure.what} (step {failure.step}: {failure.reason}); {others}; "
+        "check the scene for obstacles at that cell or raise --step-timeout"
+    )
 
 
 class _Flight:
-    def __init__(self, plan: FlightPlan, clients: _Clients, timeout: float, tolerance: float,
-                 progress: Callable[[FlightEvent], None] | None) -> None:
+    def __init__(
+        self,
+        plan: FlightPlan,
+        clients: _Clients,
+        timeout: float,
+        tolerance: float,
+        progress: Callable[[FlightEvent], None] | None,
+    ) -> None:
         self.plan, self.clients = plan, clients
         self.mover, self.control = clients.mover, clients.control
         self.timeout, self.tolerance = timeout, tolerance
@@ -131,7 +149,9 @@ class _Flight:
         landed = self.land_all()
         if len(landed) < len(self.plan.drones):
             missing = [d.name for d in self.plan.drones if d.name not in landed]
-            raise FlightError(f"the flight ended but {', '.join(missing)} did not confirm landing; check the simulator")
+            raise FlightError(
+                f"the flight ended but {', '.join(missing)} did not confirm landing; check the simulator"
+            )
         self.emit("done", self.plan.num_steps - 1)
         return FlightResult(self.plan.num_steps - 1, self.moves, time.monotonic() - start)
 
@@ -165,15 +185,18 @@ class _Flight:
         x, y, z = (float(v) for v in d.local[t])
         limit = climb_timeout(self.plan, self.timeout) if t == 0 else self.timeout
         self.moves += 1
-        return client.moveToPositionAsync(x, y, z, float(self.plan.velocity), timeout_sec=float(limit),
-                                          vehicle_name=d.name)
+        return client.moveToPositionAsync(
+            x, y, z, float(self.plan.velocity), timeout_sec=float(limit), vehicle_name=d.name
+        )
 
     def check_arrival(self, d: DronePlan, t: int, what: str) -> None:
         state = self.call(d, t, what, lambda: self.mover.getMultirotorState(vehicle_name=d.name))
         p = state.kinematics_estimated.position
         miss = float(np.linalg.norm(np.array([p.x_val, p.y_val, p.z_val], dtype=float) - d.local[t]))
         if not miss <= self.tolerance:
-            raise _Failure(d.name, t, what, f"it is {miss:.2f} m from its waypoint, tolerance {self.tolerance:g} m")
+            raise _Failure(
+                d.name, t, what, f"it is {miss:.2f} m from its waypoint, tolerance {self.tolerance:g} m"
+            )
 
     def call(self, d: DronePlan, t: int, what: str, request: Callable[[], Any]) -> Any:
         try:

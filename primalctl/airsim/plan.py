@@ -122,7 +122,9 @@ def plan_from_dict(doc: dict) -> FlightPlan:
     """Read back a waypoints.json document (to fly an exported folder later)."""
     if doc.get("format") != "primalctl-airsim-waypoints":
         raise ExportError("not a primalctl waypoints.json (format key missing); export the paths again")
-    frame = GridFrame(int(doc["dim"]), float(doc["cell_size"]), tuple(doc["origin"]), doc.get("altitude") or 2.0)
+    frame = GridFrame(
+        int(doc["dim"]), float(doc["cell_size"]), tuple(doc["origin"]), doc.get("altitude") or 2.0
+    )
     drones = []
     for d in doc["drones"]:
         wps = d["waypoints"]
@@ -135,4 +137,6 @@ def plan_from_dict(doc: dict) -> FlightPlan:
                 np.asarray([w["local"] for w in wps], dtype=np.float64),
             )
         )
-    return FlightPlan(frame, float(doc["velocity"]), tuple(drones), tuple(doc["dims"]), doc["source"], doc["episode"])
+    return FlightPlan(
+        frame, float(doc["velocity"]), tuple(drones), tuple(doc["dims"]), doc["source"], doc["episode"]
+    )

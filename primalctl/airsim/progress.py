@@ -20,10 +20,17 @@ def _status(event: FlightEvent) -> str:
 
 
 @contextmanager
-def live_progress(plan: FlightPlan, console: Console | None = None) -> Iterator[Callable[[FlightEvent], None]]:
+def live_progress(
+    plan: FlightPlan, console: Console | None = None
+) -> Iterator[Callable[[FlightEvent], None]]:
     """Yield a ``progress`` callback for ``fly`` that drives a live bar while the block runs."""
-    columns = (TextColumn("[bold]flying"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-               TextColumn("{task.fields[status]}"))
+    columns = (
+        TextColumn("[bold]flying"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("{task.fields[status]}"),
+    )
     with Progress(*columns, console=console) as bar:
         task = bar.add_task("flight", total=plan.num_steps, status="connecting")
 

@@ -15,7 +15,9 @@ SETTINGS_VERSIONS = (1.2, 2.0)
 
 def settings_dict(plan: FlightPlan, version: float = 1.2) -> dict:
     if float(version) not in SETTINGS_VERSIONS:
-        raise ExportError(f"settings version {version} is not supported; use 1.2 (AirSim) or 2.0 (Cosys-AirSim)")
+        raise ExportError(
+            f"settings version {version} is not supported; use 1.2 (AirSim) or 2.0 (Cosys-AirSim)"
+        )
     vehicles = {
         d.name: {
             "VehicleType": "SimpleFlight",

@@ -36,7 +36,9 @@ class Vehicle:
 
 
 class FakeAirSim:
-    def __init__(self, vehicles: list[str], *, stuck: str = "", silent: str = "", lifetime: float = 20.0) -> None:
+    def __init__(
+        self, vehicles: list[str], *, stuck: str = "", silent: str = "", lifetime: float = 20.0
+    ) -> None:
         self.vehicles = {name: Vehicle() for name in vehicles}
         self.stuck, self.silent = stuck, silent  # stuck: answers but never moves; silent: never answers moves
         self.calls: list[Call] = []
@@ -75,7 +77,7 @@ class FakeAirSim:
         while self._running():
             try:
                 conn, _ = self._listener.accept()
-            except (TimeoutError, socket.timeout):
+            except TimeoutError:
                 continue
             except OSError:
                 return
@@ -89,7 +91,7 @@ class FakeAirSim:
             while self._running():
                 try:
                     data = conn.recv(65536)
-                except (TimeoutError, socket.timeout):
+                except TimeoutError:
                     continue
                 except OSError:
                     return
@@ -132,7 +134,10 @@ class FakeAirSim:
 
     def _vehicle(self, name: str) -> Vehicle:
         if name not in self.vehicles:
-            raise KeyError(f"Vehicle API for '{name}' is not available. This could either because this is simulation-only API or this vehicle does not exist")
+            raise KeyError(
+                f"Vehicle API for '{name}' is not available. "
+                "This could either because this is simulation-only API or this vehicle does not exist"
+            )
         return self.vehicles[name]
 
     def _moved(self, vehicle: Vehicle, target: list, velocity: float):
@@ -162,8 +167,19 @@ class FakeAirSim:
             raise RuntimeError("vehicle is not armed or not under API control")
         return self._moved(vehicle, [vehicle.position[0], vehicle.position[1], TAKEOFF_Z], 10.0)
 
-    def rpc_moveToPosition(self, x, y, z, velocity, timeout_sec, drivetrain, yaw_mode, lookahead,
-                           adaptive_lookahead, vehicle_name):
+    def rpc_moveToPosition(
+        self,
+        x,
+        y,
+        z,
+        velocity,
+        timeout_sec,
+        drivetrain,
+        yaw_mode,
+        lookahead,
+        adaptive_lookahead,
+        vehicle_name,
+    ):
         vehicle = self._vehicle(vehicle_name)
         if vehicle_name == self.silent:
             return None, None
@@ -173,8 +189,10 @@ class FakeAirSim:
 
     def rpc_getMultirotorState(self, vehicle_name):
         x, y, z = self._vehicle(vehicle_name).position
-        state = {"kinematics_estimated": {"position": {"x_val": x, "y_val": y, "z_val": z}},
-                 "landed_state": int(z < -0.1)}
+        state = {
+            "kinematics_estimated": {"position": {"x_val": x, "y_val": y, "z_val": z}},
+            "landed_state": int(z < -0.1),
+        }
         return state, 0
 
     def rpc_land(self, timeout_sec, vehicle_name):

@@ -17,7 +17,7 @@ def test_settings_json_has_every_vehicle_spawned_on_the_ground_below_its_start(t
     assert settings["SettingsVersion"] == 1.2
     assert settings["SimMode"] == "Multirotor"
     assert list(settings["Vehicles"]) == ["Drone1", "Drone2", "Drone3"]
-    for n, (name, vehicle) in enumerate(settings["Vehicles"].items()):
+    for n, (_name, vehicle) in enumerate(settings["Vehicles"].items()):
         i, j, _ = paths[0, n]
         assert vehicle["VehicleType"] == "SimpleFlight"
         assert (vehicle["X"], vehicle["Y"], vehicle["Z"]) == (2.0 * i + 1.0, 2.0 * j + 1.0, 0.0)
@@ -58,7 +58,9 @@ def test_waypoints_match_the_paths_step_for_step(tmp_path):
 def test_2d_paths_fly_at_the_altitude(tmp_path):
     world, paths = lanes_2d()
     result = export_airsim(world, paths, tmp_path / "out", altitude=6.0, origin=(0.0, 0.0, 0.0))
-    assert all(np.allclose(d.world[:, 2], -6.0) and np.allclose(d.local[:, 2], -6.0) for d in result.plan.drones)
+    assert all(
+        np.allclose(d.world[:, 2], -6.0) and np.allclose(d.local[:, 2], -6.0) for d in result.plan.drones
+    )
     assert "Drone2 -> (0, 2, -6)" in describe_plan(result.plan)[5]
 
 

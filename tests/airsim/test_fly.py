@@ -26,7 +26,7 @@ def exported(tmp_path):
 
 
 def _moves_by_step(sim, plan):
-    """Each recorded moveToPosition with the plan step it belongs to (k-th move of a drone = k-th moving step)."""
+    """Each recorded moveToPosition with its plan step (a drone's k-th move is its k-th moving step)."""
     steps = {d.name: [t for t in range(plan.num_steps) if d.moves_at(t)] for d in plan.drones}
     seen = dict.fromkeys(steps, 0)
     out = []
@@ -43,12 +43,16 @@ def test_flies_a_3d_episode_in_lock_step_in_vehicle_local_frames(exported):
     events = []
     with FakeAirSim(NAMES) as sim:
         flown = fly(plan, "127.0.0.1", sim.port, step_timeout=3.0, progress=events.append)
-    assert flown.steps == 3 and flown.moves == 3 + 2 + 3 + 3  # the climb, then every cell change (Drone2 waits at step 1)
+    assert (
+        flown.steps == 3 and flown.moves == 3 + 2 + 3 + 3
+    )  # the climb, then every cell change (Drone2 waits at step 1)
 
     # every drone was put under API control and armed before any takeoff, and all took off
     methods = sim.methods()
     first_takeoff = methods.index("takeoff")
-    assert {c.args[1] for c in sim.named("enableApiControl") if c.seq < first_takeoff and c.args[0]} == set(NAMES)
+    assert {c.args[1] for c in sim.named("enableApiControl") if c.seq < first_takeoff and c.args[0]} == set(
+        NAMES
+    )
     assert {c.args[1] for c in sim.named("armDisarm") if c.seq < first_takeoff and c.args[0]} == set(NAMES)
     assert sorted(c.args[1] for c in sim.named("takeoff")) == NAMES
 
@@ -98,7 +102,9 @@ def test_a_drone_that_never_arrives_is_named_after_the_others_land(exported):
             fly(result.plan, "127.0.0.1", sim.port, step_timeout=3.0)
     message = str(err.value)
     # Drone2's start cell is at takeoff height and it waits at step 1: its first real move is at step 2
-    assert message.startswith("Drone2 failed while flying to its next cell (step 2: it is 2.00 m from its waypoint")
+    assert message.startswith(
+        "Drone2 failed while flying to its next cell (step 2: it is 2.00 m from its waypoint"
+    )
     assert "landed 3 of 3 drones" in message and "\n" not in message
     assert sorted(c.args[1] for c in sim.named("land")) == NAMES
 
@@ -131,3 +137,18 @@ def test_missing_vehicles_in_the_simulator_point_to_settings_json(exported):
     with FakeAirSim(["Drone1"]) as sim:
         with pytest.raises(FlightError, match=r"^Drone2 failed while enabling API control .*settings\.json"):
             fly(result.plan, "127.0.0.1", sim.port)
+
+
+def test_live_progress_view_follows_the_flight(exported):
+    import io
+
+    from rich.console import Console
+
+    from primalctl.airsim.progress import live_progress
+
+    result, _, _ = exported
+    out = io.StringIO()
+    with FakeAirSim(NAMES) as sim:
+        with live_progress(result.plan, Console(file=out, width=100, force_terminal=False)) as on_event:
+            fly(result.plan, "127.0.0.1", sim.port, step_timeout=3.0, progress=on_event)
+    assert "4/4" in out.getvalue() and "landed" in out.getvalue()

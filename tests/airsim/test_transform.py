@@ -15,7 +15,9 @@ def test_3d_known_cells_map_to_cell_centres_with_up_as_negative_down():
 def test_2d_known_cells_fly_at_the_altitude_with_origin_offset():
     frame = GridFrame(2, cell_size=2.0, origin=(10.0, -4.0, 0.0), altitude=5.0)
     assert frame.to_ned([3, 1]) == pytest.approx([17.0, -1.0, -5.0])
-    assert frame.to_ned(np.array([[0, 0], [1, 2]])) == pytest.approx(np.array([[11.0, -3.0, -5.0], [13.0, 1.0, -5.0]]))
+    assert frame.to_ned(np.array([[0, 0], [1, 2]])) == pytest.approx(
+        np.array([[11.0, -3.0, -5.0], [13.0, 1.0, -5.0]])
+    )
 
 
 def test_matrix_is_the_documented_one():
@@ -46,6 +48,7 @@ def test_spawn_is_ground_below_the_start_and_local_is_world_minus_spawn():
 
 def test_paper_rotation_product_gives_the_documented_correction():
     """Eq. 11: A_x(-pi/2) A_z(-pi/2) T(0,-l,-l) (docs/coordinates.md lists the printed typos)."""
+
     def rot_x(a):
         c, s = np.cos(a), np.sin(a)
         return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]])
