@@ -1,7 +1,8 @@
 """The end-to-end demonstration behind ``primalctl demo`` (and the README's first command).
 
-Today it generates a 2D and a 3D dataset and runs one episode per world with the greedy shortest-path
-baseline under the collision model; each later stage of the toolkit joins it as it lands.
+It generates a 2D and a 3D dataset (gen-maps), solves every world with the ODrM* expert (solve-expert),
+runs one episode per world with the greedy shortest-path baseline for comparison, and exports the first
+solved 3D world to AirSim files (export-airsim); each later stage of the toolkit joins it as it lands.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ class DemoConfig:
     density_3d: float = 0.1
     agents: int = 8
     max_steps: int = 128
+    expert_time_limit: float = 5.0
 
 
 @dataclass
@@ -40,6 +42,9 @@ class DemoRow:
     on_goal: float
     collisions: int
     sum_of_costs: int
+    expert_status: str = ""
+    expert_cost: int = -1
+    expert_time: float = 0.0
 
 
 @dataclass
@@ -47,9 +52,37 @@ class DemoSummary:
     out_dir: Path
     datasets: list[Path] = field(default_factory=list)
     rows: list[DemoRow] = field(default_factory=list)
+    airsim_dir: Path | None = None
+
+
+def _episodes(name: str, path: Path, cfg: DemoConfig) -> list[DemoRow]:
+    rows = []
+    with Dataset(path) as ds:
+        for rec in ds:
+            res = run_episode(rec.world, ShortestPathPolicy(rec.world), max_steps=cfg.max_steps)
+            sol = ds.solution(rec.index)
+            rows.append(DemoRow(name, rec.index, rec.world.dim, rec.world.shape, rec.world.num_agents, res.success,
+                                res.steps, res.on_goal_fraction, res.collisions, res.sum_of_costs,
+                                sol.status if sol else "", int(sol.attrs.get("sum_of_costs", -1)) if sol else -1,
+                                float(sol.attrs.get("wall_time", 0.0)) if sol else 0.0))
+    return rows
+
+
+def _export_first_solved(path: Path, out: Path) -> Path | None:
+    from primalctl.airsim.export import export_airsim
+
+    with Dataset(path) as ds:
+        for i in sorted(ds.solution_indices()):
+            sol = ds.solution(i)
+            if sol.paths is not None:
+                export_airsim(ds.world(i), sol.paths, out, source=str(path), episode=i)
+                return out
+    return None
 
 
 def run_demo(out_dir: Path, cfg: DemoConfig = DemoConfig(), log: Callable[[str], None] = print) -> DemoSummary:
+    from primalctl.expert.batch import SolveJob, solve_dataset
+
     out_dir.mkdir(parents=True, exist_ok=True)
     summary = DemoSummary(out_dir)
     plans = [("worlds-2d.h5", GenSpec(dim=2, size=cfg.size_2d, density=cfg.density_2d, agents=cfg.agents)),
@@ -59,11 +92,11 @@ def run_demo(out_dir: Path, cfg: DemoConfig = DemoConfig(), log: Callable[[str],
         path.unlink(missing_ok=True)  # the demo's own output: start afresh each run
         write_worlds(spec, cfg.worlds, cfg.seed, path)
         log(f"gen-maps: {cfg.worlds} {spec.dim}D worlds of side {spec.size} -> {path}")
+        solved = solve_dataset(SolveJob(path, inflation=2.0, time_limit=cfg.expert_time_limit, workers=2))
+        log(f"solve-expert: {solved.counts['solved']}/{solved.total} solved (inflation 2.0) -> {path}")
         summary.datasets.append(path)
-        with Dataset(path) as ds:
-            for rec in ds:
-                res = run_episode(rec.world, ShortestPathPolicy(rec.world), max_steps=cfg.max_steps)
-                summary.rows.append(DemoRow(name, rec.index, rec.world.dim, rec.world.shape, rec.world.num_agents,
-                                            res.success, res.steps, res.on_goal_fraction, res.collisions,
-                                            res.sum_of_costs))
+        summary.rows.extend(_episodes(name, path, cfg))
+    summary.airsim_dir = _export_first_solved(out_dir / "worlds-3d.h5", out_dir / "airsim-3d")
+    if summary.airsim_dir:
+        log(f"export-airsim: first solved 3D world -> {summary.airsim_dir}/ (settings.json, waypoints)")
     return summary

@@ -18,18 +18,23 @@ def demo(
 ) -> None:
     """Run the pipeline on small 2D and 3D worlds and print a summary.
 
-    Generates datasets (gen-maps) and runs one episode per world with the greedy shortest-path baseline.
+    gen-maps -> solve-expert (ODrM*) -> one greedy shortest-path episode per world for comparison ->
+    export-airsim of the first solved 3D world.
     """
     from primalctl.pipeline import DemoConfig, run_demo
 
     summary = run_demo(out, DemoConfig(seed=seed), log=lambda msg: console.print(f"[dim]{msg}[/]"))
-    table = Table(title="demo: one episode per world, greedy shortest-path baseline")
-    for col in ("dataset", "world", "shape", "agents", "success", "steps", "on goal", "collisions", "sum of costs"):
+    table = Table(title="demo: ODrM* expert vs greedy shortest-path baseline, one episode per world")
+    for col in ("dataset", "world", "shape", "agents", "expert", "expert cost", "expert s", "greedy",
+                "greedy on goal", "greedy collisions"):
         table.add_column(col, justify="right")
     for r in summary.rows:
-        table.add_row(r.dataset, str(r.index), "x".join(map(str, r.shape)), str(r.agents),
-                      "yes" if r.success else "no", str(r.steps), f"{r.on_goal:.0%}", str(r.collisions),
-                      str(r.sum_of_costs) if r.success else "-")
+        table.add_row(r.dataset, str(r.index), "x".join(map(str, r.shape)), str(r.agents), r.expert_status,
+                      str(r.expert_cost) if r.expert_cost >= 0 else "-", f"{r.expert_time:.3f}",
+                      "solved" if r.success else "failed", f"{r.on_goal:.0%}", str(r.collisions))
     console.print(table)
-    wins = sum(r.success for r in summary.rows)
-    console.print(f"{wins}/{len(summary.rows)} episodes solved; datasets in {summary.out_dir}/")
+    expert = sum(r.expert_status == "solved" for r in summary.rows)
+    greedy = sum(r.success for r in summary.rows)
+    console.print(f"expert solved {expert}/{len(summary.rows)} worlds, greedy baseline {greedy}/{len(summary.rows)}; "
+                  f"outputs in {summary.out_dir}/" + (f", AirSim files in {summary.airsim_dir}/"
+                                                       if summary.airsim_dir else ""))

@@ -32,5 +32,7 @@ def test_bench_env_bad_density():
 def test_demo_runs_end_to_end(tmp_path):
     res = runner.invoke(app, ["demo", "--out", str(tmp_path / "demo")])
     assert res.exit_code == 0, res.output
-    assert "episodes solved" in res.output
-    assert (tmp_path / "demo" / "worlds-2d.h5").exists() and (tmp_path / "demo" / "worlds-3d.h5").exists()
+    assert "expert solved 8/8 worlds" in res.output
+    demo = tmp_path / "demo"
+    assert (demo / "worlds-2d.h5").exists() and (demo / "worlds-3d.h5").exists()
+    assert (demo / "airsim-3d" / "settings.json").exists()
