@@ -71,8 +71,21 @@ void Planner::od_extend(const Inter& in, const Enc* partial) {
     }
 }
 
+// A new vertex starts with the collision set of the vertex that generated it (unless that set is the
+// full base case): its groups then keep following their sub-planners' cached paths instead of falling
+// back to the individual policies and rediscovering the same conflicts. A larger collision set only adds
+// successors, so optimality and completeness are kept.
+void Planner::inherit_col(int32_t v, int32_t u) {
+    const ColSet& c = verts_[v].col;
+    if (c.empty() || colset_full(c, k_)) return;
+    verts_[u].col = c;
+    ctx_.budget.charge(static_cast<int64_t>(k_ * sizeof(int32_t)));
+}
+
 void Planner::add_successor(int32_t v, const Enc* next, int32_t g_new) {
+    const int32_t before = table_.size();
     const int32_t u = vertex(next);
+    if (u == before) inherit_col(v, u);
     touch(u);
     auto& back = verts_[u].back;
     if (std::find(back.begin(), back.end(), v) == back.end()) {

@@ -81,15 +81,18 @@ void Planner::reset_open() {
 
 Status Planner::search(int32_t start) {
     ++search_;
+    ++searches;
     reset_open();
     touch(start);
     verts_[start].g = 0;
     push(start);
+    const int64_t exp0 = expansions;
     Budget& budget = ctx_.budget;
     while (!open_.empty()) {
         const Entry e = open_.top();
         open_.pop();
         if (!budget.tick()) break;
+        ++expansions;
         if (e.id >= 0) {
             const Vertex& v = verts_[e.id];
             if (v.version != e.version || v.dead) continue;
@@ -100,6 +103,7 @@ Status Planner::search(int32_t start) {
             }
             if (expand(e.id) != Status::ok) break;
         } else {
+            ++inter_exp;
             const Inter in = inters_[~e.id];
             if (verts_[in.root].g != in.root_g) continue;  // the root was reached more cheaply since
             std::copy_n(inter_states_.begin() + static_cast<size_t>(~e.id) * k_, k_, buf_next_.begin());
@@ -110,6 +114,7 @@ Status Planner::search(int32_t start) {
     reset_open();
     if (budget.failure() != Status::ok) return budget.failure();
     verts_[start].dead = true;
+    ++failed; failed_exp += expansions - exp0;
     return Status::no_solution;
 }
 

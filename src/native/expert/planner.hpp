@@ -30,6 +30,9 @@ public:
     Planner(Context& ctx, std::vector<int32_t> agents);
 
     int size() const { return k_; }
+    int32_t vertex_count() const { return table_.size(); }
+    int64_t expansions = 0, searches = 0, failed = 0, failed_exp = 0, inter_exp = 0;
+    const std::vector<int32_t>& agents() const { return agents_; }
     // The next joint state of this planner's agents after `state` along its cached path (searching for
     // one when there is none yet); `out` gets k encodings.
     Status step(const Enc* state, Enc* out);
@@ -76,6 +79,7 @@ private:
     void add_conflict(int32_t v, const ColSet& phi);
     void backprop(int32_t to, int32_t from);
     void grow_col(int32_t v, const ColSet& src);
+    void inherit_col(int32_t v, int32_t u);
 
     Context& ctx_;
     std::vector<int32_t> agents_;  // global ids, ascending
