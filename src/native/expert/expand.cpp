@@ -17,8 +17,10 @@ Status Planner::expand(int32_t v) {
 }
 
 Status Planner::expand_split(int32_t v) {
-    std::vector<Enc> from(table_.state(v), table_.state(v) + k_);
-    std::vector<Enc> next(from);
+    std::vector<Enc>& from = buf_from_;
+    std::vector<Enc>& next = split_next_;
+    from.assign(table_.state(v), table_.state(v) + k_);
+    next = from;
     const ColSet col = verts_[v].col;
     const Problem& pb = ctx_.pb;
     for (int a = 0; a < k_; ++a)
@@ -53,8 +55,10 @@ void Planner::od_extend(const Inter& in, const Enc* partial) {
     const Problem& pb = ctx_.pb;
     const int d = in.depth;
     const int agent = agents_[d];
-    std::vector<Enc> from(table_.state(in.root), table_.state(in.root) + k_);
-    std::vector<Enc> buf(partial, partial + k_);
+    std::vector<Enc>& from = od_from_;
+    std::vector<Enc>& buf = od_buf_;
+    from.assign(table_.state(in.root), table_.state(in.root) + k_);
+    buf.assign(partial, partial + k_);
     Enc opts[8];
     const int n = pb.options(agent, from[d], opts);
     const int32_t h_old = pb.h(agent, from[d]);

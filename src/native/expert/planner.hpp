@@ -92,7 +92,7 @@ private:
     uint32_t search_ = 0, seq_ = 0;
     int64_t transient_bytes_ = 0;  // open list and intermediates of the current search
     std::vector<std::pair<int32_t, int32_t>> work_;  // back-propagation worklist
-    std::vector<Enc> buf_from_, buf_next_, buf_sub_in_, buf_sub_out_;
+    std::vector<Enc> buf_from_, buf_next_, split_next_, od_from_, od_buf_;  // scratch (no self-recursion)
 };
 
 // Everything one solve shares: the problem, the budget, the inflation and the cache of sub-planners.
