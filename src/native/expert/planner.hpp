@@ -31,6 +31,7 @@ public:
 
     int size() const { return k_; }
     int32_t vertex_count() const { return table_.size(); }
+    // Counters for profiling: expansions (vertices and intermediates), searches, failed searches.
     int64_t expansions = 0, searches = 0, failed = 0, failed_exp = 0, inter_exp = 0;
     const std::vector<int32_t>& agents() const { return agents_; }
     // The next joint state of this planner's agents after `state` along its cached path (searching for

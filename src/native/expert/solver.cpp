@@ -1,7 +1,5 @@
 #include "solver.hpp"
 
-#include <cstdio>
-#include <cstdlib>
 #include <numeric>
 
 #include "planner.hpp"
@@ -48,13 +46,6 @@ SolveResult solve(const Grid& g, const std::vector<int64_t>& starts, const std::
     r.expansions = budget.expansions();
     r.memory = budget.memory_used();
     r.planners = static_cast<int64_t>(ctx.planners.size());
-    if (getenv("EXPERT_DEBUG"))
-        for (auto& [ids, p] : ctx.planners)
-            if (p->expansions > 20000) {
-                fprintf(stderr, "planner k=%d exp=%lld inter=%lld searches=%lld failed=%lld failexp=%lld verts=%d ids:", p->size(), (long long)p->expansions, (long long)p->inter_exp, (long long)p->searches, (long long)p->failed, (long long)p->failed_exp, p->vertex_count());
-                for (int32_t i : ids) fprintf(stderr, " %d", i);
-                fprintf(stderr, "\n");
-            }
     return r;
 }
 
