@@ -30,6 +30,10 @@ public:
     Planner(Context& ctx, std::vector<int32_t> agents);
 
     int size() const { return k_; }
+    int32_t vertex_count() const { return table_.size(); }
+    // Counters for profiling: expansions (vertices and intermediates), searches, failed searches.
+    int64_t expansions = 0, searches = 0, failed = 0, failed_exp = 0, inter_exp = 0;
+    const std::vector<int32_t>& agents() const { return agents_; }
     // The next joint state of this planner's agents after `state` along its cached path (searching for
     // one when there is none yet); `out` gets k encodings.
     Status step(const Enc* state, Enc* out);
@@ -76,6 +80,7 @@ private:
     void add_conflict(int32_t v, const ColSet& phi);
     void backprop(int32_t to, int32_t from);
     void grow_col(int32_t v, const ColSet& src);
+    void inherit_col(int32_t v, int32_t u);
 
     Context& ctx_;
     std::vector<int32_t> agents_;  // global ids, ascending
@@ -88,7 +93,7 @@ private:
     uint32_t search_ = 0, seq_ = 0;
     int64_t transient_bytes_ = 0;  // open list and intermediates of the current search
     std::vector<std::pair<int32_t, int32_t>> work_;  // back-propagation worklist
-    std::vector<Enc> buf_from_, buf_next_, buf_sub_in_, buf_sub_out_;
+    std::vector<Enc> buf_from_, buf_next_, split_next_, od_from_, od_buf_;  // scratch (no self-recursion)
 };
 
 // Everything one solve shares: the problem, the budget, the inflation and the cache of sub-planners.
