@@ -11,6 +11,7 @@ from primalctl.commands.demo import demo
 from primalctl.commands.export_airsim import export_airsim
 from primalctl.commands.gen_maps import gen_maps
 from primalctl.commands.solve_expert import solve_expert
+from primalctl.commands.train import train
 
 app = typer.Typer(
     name="primalctl",
@@ -36,6 +37,7 @@ def _root(version: bool = typer.Option(False, "--version", callback=_version, is
 app.command("gen-maps")(gen_maps)
 app.command("solve-expert")(solve_expert)
 app.add_typer(dataset_app, name="dataset")
+app.command("train")(train)
 app.command("export-airsim")(export_airsim)
 app.command("demo")(demo)
 app.add_typer(bench_app, name="bench")

@@ -52,3 +52,39 @@ def bench_env(
         console.print(f"primalctl / POGEMA: {result['ratio_vs_pogema']:.1f}x")
     elif peer:
         console.print(f"POGEMA not measured: {peer['reason']}")
+
+
+@bench_app.command("expert")
+@reports_errors
+def bench_expert(
+    quick: Annotated[bool, typer.Option(help="Only a small subset of the sets.")] = False,
+    inflation: Annotated[float, typer.Option(help="Heuristic inflation.")] = 2.0,
+    time_limit: Annotated[float, typer.Option(help="Seconds per instance.")] = 10.0,
+    seed: Annotated[int, typer.Option(help="Seed of the instances.")] = 0,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+) -> None:
+    """ODrM* expert on PRIMAL-like random worlds (goals in the start's region), single process."""
+    from primalctl.expert.bench import run_expert_bench
+
+    result = run_expert_bench(quick=quick, seed=seed, inflation=inflation, time_limit=time_limit)
+    if as_json:
+        print_json(result)
+        return
+    table = Table(title=f"bench expert: inflation {inflation}, limit {time_limit} s, single process")
+    for col in ("set", "solved", "total s", "median ms", "od_mstar3 solved / total s*"):
+        table.add_column(col, justify="right")
+    for row in result["sets"]:
+        ref = OD_MSTAR3_REFERENCE.get(row["set"])
+        table.add_row(row["set"], f"{row['solved']}/{row['instances']}", f"{row['total_time_s']:.3f}",
+                      f"{1e3 * row['median_time_s']:.2f}", f"{ref[0]} / {ref[1]}" if ref else "-")
+    console.print(table)
+    console.print("* od_mstar3 (C++, PRIMAL repository) as measured on this machine kind on other instances of the "
+                  "same sets (shared/reference/README.md); benchmarks/expert_vs_reference.py runs both side by side.")
+
+
+# Reference figures (solved, total seconds) from shared/reference/README.md, for orientation only.
+OD_MSTAR3_REFERENCE = {
+    "20x20 d0.2 n8": (20, 0.04), "20x20 d0.2 n16": (20, 0.13), "40x40 d0.2 n16": (20, 0.36),
+    "40x40 d0.1 n32": (20, 0.93), "40x40 d0.2 n64": (10, 0.89), "40x40 d0.3 n32": (10, 0.35),
+    "80x80 d0.1 n128": (10, 8.5), "80x80 d0.2 n256": (10, 17.3), "160x160 d0.0 n512": (0, 171),
+}

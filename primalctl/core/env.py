@@ -178,3 +178,7 @@ class MAPFEnv(gym.Env):
             )
         self.observer.mark(self.occ, self.grid.cells(future), 4)
         return self._obs()
+
+    def set_prediction_cells(self, cells: np.ndarray) -> None:
+        """Like ``set_predictions`` with flat padded cells (N, K) (the batched models' fast path)."""
+        self.observer.mark(self.occ, cells, 4)

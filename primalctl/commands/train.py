@@ -1,0 +1,92 @@
+"""``primalctl train``: train PRIMAL (pred_step 0) or PRIMALc (pred_step N) in 2D or 3D."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.live import Live
+from rich.table import Table
+
+from primalctl.commands._common import console, fail, reports_errors
+
+
+def _config(config: Path | None, overrides: dict):
+    from primalctl.config import load_config, load_yaml, replace, to_dict
+    from primalctl.models.config import TrainConfig
+
+    base = load_yaml(TrainConfig, config) if config else TrainConfig()
+    data = to_dict(base)
+    for key, value in overrides.items():
+        if value is None:
+            continue
+        node = data
+        *parents, leaf = key.split(".")
+        for p in parents:
+            node = node[p]
+        node[leaf] = value
+    return replace(load_config(TrainConfig, data))
+
+
+def _view(row: dict) -> Table:
+    t = Table(title="primalctl train", show_header=False, min_width=60)
+    fmt = lambda v, spec: "-" if v != v else format(v, spec)  # noqa: E731  (nan -> "-")
+    t.add_row("updates / episodes", f"{row['update']} / {row['episodes']} (RL {row['rl_episodes']}, IL {row['il_episodes']})")
+    t.add_row("agent-steps", f"{row['samples']:,} ({row['samples_per_s']:,.0f}/s)")
+    t.add_row("RL reward per agent (last 100)", fmt(row["rl_reward"], ".2f"))
+    t.add_row("RL success rate (last 100)", fmt(row["success_rate"], ".0%"))
+    t.add_row("imitation loss", fmt(row["loss_imitation"], ".3f"))
+    t.add_row("value / valid / blocking loss",
+              f"{row['loss_value']:.3f} / {row['loss_valid']:.3f} / {row['loss_blocking']:.3f}")
+    t.add_row("learning rate", f"{row['lr']:.2e}")
+    t.add_row("elapsed", f"{row['elapsed_s']:.0f} s")
+    return t
+
+
+@reports_errors
+def train(
+    dim: Annotated[int | None, typer.Option(help="2 or 3.")] = None,
+    pred_step: Annotated[int | None, typer.Option(help="PRIMALc prediction steps (0 = plain PRIMAL).")] = None,
+    preset: Annotated[str | None, typer.Option(help="Network size: small (CPU-friendly) or paper.")] = None,
+    data: Annotated[Path | None, typer.Option(help="Dataset with worlds and expert solutions (solve-expert).")] = None,
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="Run folder (default runs/train-<dim>d-p<N>).")] = None,
+    config: Annotated[Path | None, typer.Option(help="YAML config (see docs/training.md); flags override it.")] = None,
+    device: Annotated[str, typer.Option(help="auto, cpu or cuda.")] = "auto",
+    workers: Annotated[int | None, typer.Option(help="Environments stepped together per process.")] = None,
+    episodes: Annotated[int | None, typer.Option(help="Budget: total episodes.")] = None,
+    steps: Annotated[int | None, typer.Option(help="Budget: total agent-steps.")] = None,
+    minutes: Annotated[float | None, typer.Option(help="Budget: minutes of this run (default 30).")] = None,
+    seed: Annotated[int | None, typer.Option(help="Seed.")] = None,
+    resume: Annotated[Path | None, typer.Option(help="Continue the run in this folder from its checkpoint.")] = None,
+) -> None:
+    """Train PRIMAL / PRIMALc with A2C and imitation of the ODrM* expert; writes RUN/checkpoint.pt.
+
+    Checkpoints are written atomically every few minutes, at the end and on Ctrl-C; --resume RUN continues.
+    Under `torchrun --nproc-per-node K` the same command trains data-parallel over K processes.
+    """
+    from primalctl.models.trainer import Budget, Trainer
+
+    if resume is not None:
+        if any(v is not None for v in (dim, pred_step, preset, config, data)):
+            fail("--resume continues a run with its saved config; drop --dim/--pred-step/--preset/--config/--data")
+        trainer = Trainer(None, resume, device=device, resume=True)  # type: ignore[arg-type]
+        run_dir = resume
+    else:
+        cfg = _config(config, {"dim": dim, "pred_step": pred_step, "model.preset": preset, "workers": workers,
+                               "seed": seed, "data": str(data) if data else None})
+        run_dir = out or Path("runs") / f"train-{cfg.dim}d-p{cfg.pred_step}"
+        if (run_dir / "checkpoint.pt").exists():
+            fail(f"{run_dir} already holds a run; continue it with --resume {run_dir} or choose another --out")
+        trainer = Trainer(cfg, run_dir, device=device)
+    budget = Budget(episodes, steps, minutes if minutes is not None or episodes or steps else 30.0)
+    c = trainer.cfg
+    console.print(f"training {'PRIMALc' if c.pred_step else 'PRIMAL'} {c.dim}D, pred_step {c.pred_step}, "
+                  f"preset {c.model.preset}, {c.workers} workers, device {trainer.device}; run folder {run_dir}/")
+    with Live(console=console, auto_refresh=False, transient=False) as live:
+        state = trainer.train(budget, on_update=lambda row: live.update(_view(row), refresh=True))
+    verb = "interrupted" if state.interrupted else "finished"
+    console.print(f"{verb}: {state.counters['episodes']} episodes, {state.counters['samples']:,} agent-steps; "
+                  f"checkpoint {run_dir / 'checkpoint.pt'}, curves {run_dir / 'curves.png'}")
+    if state.interrupted:
+        raise typer.Exit(130)

@@ -1,0 +1,1 @@
+"""PRIMAL / PRIMALc networks, the PRIMALc prediction phase, training, checkpoints and policies."""

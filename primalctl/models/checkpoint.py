@@ -1,0 +1,77 @@
+"""Checkpoints: weights, optimizer state, the resolved config, the observation spec, counters, RNG states
+and the package version, written atomically (temporary file, then rename) and checked when loaded."""
+
+from __future__ import annotations
+
+import os
+import pickle
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from primalctl import __version__
+from primalctl.config import load_config, to_dict
+from primalctl.core.observation import ObservationSpec
+from primalctl.errors import ConfigError, PrimalError
+from primalctl.models.config import TrainConfig, check_matches
+from primalctl.models.network import PrimalNet, build_network
+
+FORMAT = "primalctl.checkpoint"
+FORMAT_VERSION = 1
+
+
+class CheckpointError(PrimalError):
+    """A checkpoint file is missing, unreadable, or of another format."""
+
+
+def spec_of(cfg: TrainConfig) -> ObservationSpec:
+    return ObservationSpec(cfg.dim, cfg.world.view_size, cfg.pred_step)
+
+
+def save_checkpoint(path: Path, *, net: PrimalNet, optimizer: torch.optim.Optimizer | None, cfg: TrainConfig,
+                    counters: dict[str, Any], rng: dict[str, Any] | None = None) -> None:
+    payload = {
+        "format": FORMAT, "format_version": FORMAT_VERSION, "primalctl_version": __version__,
+        "config": to_dict(cfg), "obs_spec": net.spec.to_dict(), "model": net.state_dict(),
+        "optimizer": optimizer.state_dict() if optimizer is not None else None,
+        "counters": dict(counters), "rng": rng or {},
+    }
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    torch.save(payload, tmp)
+    os.replace(tmp, path)
+
+
+def read_checkpoint(path: str | Path) -> dict[str, Any]:
+    path = Path(path)
+    if path.is_dir():
+        path = path / "checkpoint.pt"
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path} does not exist; give RUN/checkpoint.pt of a `primalctl train` run")
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=False)
+    except (RuntimeError, EOFError, pickle.UnpicklingError, zipfile.BadZipFile, ValueError, OSError) as exc:
+        raise CheckpointError(f"{path} is not a readable checkpoint ({str(exc).splitlines()[0][:120]})") from exc
+    if not isinstance(payload, dict) or payload.get("format") != FORMAT:
+        raise CheckpointError(f"{path} is not a primalctl checkpoint (no '{FORMAT}' format tag)")
+    return payload
+
+
+def network_from(payload: dict[str, Any], *, dim: int | None = None, pred_step: int | None = None,
+                 what: str = "the checkpoint") -> tuple[PrimalNet, TrainConfig]:
+    """Rebuild the network of a checkpoint payload, checked against the requested dim / pred_step."""
+    cfg = load_config(TrainConfig, payload["config"])
+    saved = payload["obs_spec"]
+    if dim is not None or pred_step is not None:
+        check_matches(saved, saved["dim"] if dim is None else dim,
+                      saved["pred_steps"] if pred_step is None else pred_step, what)
+    spec = ObservationSpec(saved["dim"], saved["view_size"], saved["pred_steps"])
+    if spec != spec_of(cfg):
+        raise ConfigError(f"{what}: its observation spec {saved} disagrees with its config")
+    net = build_network(spec, cfg.model)
+    try:
+        net.load_state_dict(payload["model"])
+    except RuntimeError as exc:
+        raise CheckpointError(f"{what}: weights do not fit the network ({str(exc).splitlines()[0][:120]})") from exc
+    return net, cfg

@@ -1,0 +1,122 @@
+"""Typed configuration of the network (presets ``paper`` and ``small``) and of training."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+from primalctl.errors import ConfigError
+
+PRESETS: dict[str, dict[str, int]] = {
+    # PRIMAL's network (paper section 5.4, Fig. 4): 3x conv 128, pool, 3x conv 256, pool, conv to 500 features,
+    # goal vector through a dense layer of 12, two dense 512 with a residual, LSTM 512.
+    "paper": {"conv1": 128, "conv2": 256, "features": 500, "goal_features": 12, "hidden": 512, "lstm": 512},
+    # The same shape with far fewer channels: CPU-friendly, the shipped default models.
+    "small": {"conv1": 16, "conv2": 32, "features": 116, "goal_features": 12, "hidden": 128, "lstm": 128},
+}
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """Network sizes; unset sizes come from the preset."""
+
+    preset: Literal["paper", "small"] = "small"
+    conv1: int | None = None
+    conv2: int | None = None
+    features: int | None = None
+    goal_features: int | None = None
+    hidden: int | None = None
+    lstm: int | None = None
+
+    def size(self, name: str) -> int:
+        value = getattr(self, name)
+        return int(PRESETS[self.preset][name] if value is None else value)
+
+    def resolved(self) -> ModelConfig:
+        return ModelConfig(self.preset, *(self.size(n) for n in PRESETS["paper"]))
+
+    def _check(self) -> list[str]:
+        return [f"{n}: {getattr(self, n)} must be at least 1" for n in PRESETS["paper"]
+                if getattr(self, n) is not None and getattr(self, n) < 1]
+
+
+@dataclass(frozen=True)
+class LossWeights:
+    """PRIMAL's defaults."""
+
+    value: float = 0.5
+    entropy: float = 0.01
+    valid: float = 0.5
+    blocking: float = 0.5
+    imitation: float = 1.0
+
+
+@dataclass(frozen=True)
+class WorldConfig:
+    """Training worlds: PRIMAL's distribution, uniform random worlds, or a dataset's worlds (--data)."""
+
+    distribution: Literal["primal", "uniform"] = "primal"
+    size: int = 10
+    density: float = 0.1
+    agents: int = 8
+    max_steps: int = 256
+    view_size: int = 11
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    dim: int = 2
+    pred_step: int = 0
+    prediction: Literal["boltzmann", "greedy"] = "boltzmann"
+    model: ModelConfig = field(default_factory=ModelConfig)
+    world: WorldConfig = field(default_factory=WorldConfig)
+    loss: LossWeights = field(default_factory=LossWeights)
+    workers: int = 4  # environments stepped together per process
+    rollout: int = 128  # update every `rollout` steps or at episode end
+    gamma: float = 0.95
+    lr: float = 3e-4
+    lr_adapt_coeff: float = 5e-5  # PRIMAL: lr = lr0 / sqrt(1 + coeff * episodes)
+    optimizer: Literal["nadam", "adam"] = "nadam"
+    grad_clip: float = 10.0
+    normalize_advantages: bool = True
+    il_prob: float = 0.5
+    expert_time_limit: float = 2.0  # online expert, when no dataset is given
+    expert_inflation: float = 2.0
+    seed: int = 0
+    checkpoint_minutes: float = 5.0
+    data: str | None = None
+
+    def _check(self) -> list[str]:
+        p = []
+        if self.dim not in (2, 3):
+            p.append(f"dim: {self.dim} is not supported, use 2 or 3")
+        if self.pred_step < 0:
+            p.append(f"pred_step: {self.pred_step} must be 0 or more")
+        if self.lr <= 0:
+            p.append(f"lr: {self.lr} must be positive")
+        if self.lr_adapt_coeff < 0:
+            p.append(f"lr_adapt_coeff: {self.lr_adapt_coeff} must be 0 or more")
+        if not 0 < self.gamma <= 1:
+            p.append(f"gamma: {self.gamma} must be in (0, 1]")
+        if not 0 <= self.il_prob <= 1:
+            p.append(f"il_prob: {self.il_prob} must be in [0, 1]")
+        if self.grad_clip <= 0:
+            p.append(f"grad_clip: {self.grad_clip} must be positive")
+        if self.workers < 1:
+            p.append(f"workers: {self.workers} must be at least 1")
+        if self.rollout < 1:
+            p.append(f"rollout: {self.rollout} must be at least 1")
+        if self.world.agents < 1:
+            p.append(f"world.agents: {self.world.agents} must be at least 1")
+        if self.world.view_size < 3 or self.world.view_size % 2 == 0:
+            p.append(f"world.view_size: {self.world.view_size} must be odd and at least 3")
+        return p
+
+
+def check_matches(saved: dict, dim: int, pred_step: int, what: str) -> None:
+    """Raise ConfigError when a checkpoint's observation spec does not match the requested setting."""
+    if saved["dim"] != dim or saved["pred_steps"] != pred_step:
+        raise ConfigError(
+            f"{what} was trained for {saved['dim']}D with pred_step {saved['pred_steps']}, not {dim}D with "
+            f"pred_step {pred_step}; pass --dim {saved['dim']} --pred-step {saved['pred_steps']} or another checkpoint"
+        )

@@ -1,0 +1,100 @@
+"""PRIMAL's actor-critic network (paper section 5.4, Fig. 4), in 2D or 3D, built from an ObservationSpec.
+
+encoder (conv stack over the 4 + K view channels) + goal vector (dense) -> two dense layers with a residual
+-> LSTM -> heads: policy logits (5 or 7 actions), value, blocking logit. Valid-action predictions are the
+sigmoid of the policy logits (paper eq. 10). Every 2D kernel becomes its 3D counterpart in 3D.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from torch import nn
+
+from primalctl.core.observation import ObservationSpec
+from primalctl.models.config import ModelConfig
+
+
+@dataclass
+class NetOutput:
+    logits: torch.Tensor  # (B, A)
+    value: torch.Tensor  # (B,)
+    blocking: torch.Tensor  # (B,) logit
+    state: tuple[torch.Tensor, torch.Tensor]
+
+
+class Encoder(nn.Module):
+    """3 convs, max-pool, 3 convs, max-pool, a final conv covering what is left -> `features` values."""
+
+    def __init__(self, spec: ObservationSpec, cfg: ModelConfig) -> None:
+        super().__init__()
+        conv = nn.Conv2d if spec.dim == 2 else nn.Conv3d
+        pool = nn.MaxPool2d if spec.dim == 2 else nn.MaxPool3d
+        layers: list[nn.Module] = []
+        channels, side = spec.channels, spec.view_size
+        for width in (cfg.size("conv1"), cfg.size("conv2")):
+            for _ in range(3):
+                layers += [conv(channels, width, 3, padding=1), nn.ReLU()]
+                channels = width
+            if side >= 2:
+                layers.append(pool(2))
+                side //= 2
+        layers += [conv(channels, cfg.size("features"), side), nn.ReLU(), nn.Flatten()]
+        self.net = nn.Sequential(*layers)
+
+    def forward(self, view: torch.Tensor) -> torch.Tensor:
+        return self.net(view)
+
+
+class PrimalNet(nn.Module):
+    def __init__(self, spec: ObservationSpec, cfg: ModelConfig) -> None:
+        super().__init__()
+        self.spec = spec
+        self.cfg = cfg.resolved()
+        hidden, lstm = self.cfg.size("hidden"), self.cfg.size("lstm")
+        self.encoder = Encoder(spec, self.cfg)
+        self.goal = nn.Sequential(nn.Linear(spec.goal_size, self.cfg.size("goal_features")), nn.ReLU())
+        joint = self.cfg.size("features") + self.cfg.size("goal_features")
+        self.fc_in = nn.Linear(joint, hidden)
+        self.fc1 = nn.Linear(hidden, hidden)
+        self.fc2 = nn.Linear(hidden, hidden)
+        self.lstm = nn.LSTM(hidden, lstm)
+        self.policy = nn.Linear(lstm, spec.num_actions)
+        self.value = nn.Linear(lstm, 1)
+        self.block = nn.Linear(lstm, 1)
+
+    def initial_state(self, batch: int, device: torch.device | str = "cpu") -> tuple[torch.Tensor, torch.Tensor]:
+        size = self.cfg.size("lstm")
+        return torch.zeros(1, batch, size, device=device), torch.zeros(1, batch, size, device=device)
+
+    def features(self, view: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+        """Per-sample features before the LSTM: view (B, C, V..) float, goal (B, D+1)."""
+        x = torch.cat([self.encoder(view), self.goal(goal)], dim=1)
+        x = torch.relu(self.fc_in(x))
+        return torch.relu(self.fc2(torch.relu(self.fc1(x))) + x)
+
+    def forward(self, view: torch.Tensor, goal: torch.Tensor,
+                state: tuple[torch.Tensor, torch.Tensor]) -> NetOutput:
+        """One step for a batch of agents."""
+        out, state = self.lstm(self.features(view, goal).unsqueeze(0), state)
+        return self._heads(out.squeeze(0), state)
+
+    def forward_sequence(self, view: torch.Tensor, goal: torch.Tensor,
+                         state: tuple[torch.Tensor, torch.Tensor]) -> NetOutput:
+        """T steps for B agents: view (T, B, C, V..), goal (T, B, D+1); outputs flattened to (T*B, ...)."""
+        t, b = view.shape[:2]
+        feats = self.features(view.flatten(0, 1), goal.flatten(0, 1)).view(t, b, -1)
+        out, state = self.lstm(feats, state)
+        return self._heads(out.flatten(0, 1), state)
+
+    def _heads(self, h: torch.Tensor, state: tuple[torch.Tensor, torch.Tensor]) -> NetOutput:
+        return NetOutput(self.policy(h), self.value(h).squeeze(-1), self.block(h).squeeze(-1), state)
+
+
+def build_network(spec: ObservationSpec, cfg: ModelConfig) -> PrimalNet:
+    return PrimalNet(spec, cfg)
+
+
+def count_parameters(net: nn.Module) -> int:
+    return sum(p.numel() for p in net.parameters())

@@ -1,0 +1,73 @@
+"""Trained networks as team policies for evaluation: batched inference for every agent at once.
+
+``load_policy`` loads a ``train`` checkpoint, or the shipped model for the requested dimension and
+pred_step; ``ModelPolicy`` follows the evaluation's BatchPolicy protocol (reset(env), act(env, obs, info)).
+Greedy actions by default (over all actions: an invalid choice is the evaluation's to count and replace);
+``sample`` draws from the policy instead. PRIMALc runs its prediction phase before every step.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from primalctl.core.env import MAPFEnv
+from primalctl.core.observation import ObservationSpec
+from primalctl.errors import ConfigError
+from primalctl.models.actor import TeamActor
+from primalctl.models.checkpoint import CheckpointError, network_from, read_checkpoint
+from primalctl.models.config import TrainConfig
+from primalctl.models.network import PrimalNet
+from primalctl.models.trainer import pick_device
+
+
+def shipped_model_path(dim: int, pred_step: int) -> Path:
+    return Path(str(resources.files("primalctl.models") / "shipped" / f"primal-{dim}d-pred{pred_step}.pt"))
+
+
+class ModelPolicy:
+    def __init__(self, net: PrimalNet, cfg: TrainConfig, device: torch.device, sample: bool = False,
+                 source: str = "", seed: int = 0) -> None:
+        self.net = net.to(device).eval()
+        self.cfg = cfg
+        self.spec: ObservationSpec = net.spec
+        self.sample = sample
+        self.source = source
+        self.actor = TeamActor(self.net, cfg.pred_step, cfg.prediction, device, seed=seed)
+        self.state = None
+        self.name = ("PRIMALc" if cfg.pred_step else "PRIMAL") + f" ({Path(source).name or 'model'})"
+
+    def env_kwargs(self) -> dict:
+        """Keywords for MAPFEnv that match what the network was trained on."""
+        return {"view_size": self.spec.view_size, "pred_steps": self.spec.pred_steps}
+
+    def reset(self, env: MAPFEnv) -> None:
+        if env.spec_obs != self.spec:
+            raise ConfigError(f"the environment observes {env.spec_obs}, the network expects {self.spec}; "
+                              "make the environment with policy.env_kwargs()")
+        self.actor.forget(env)
+        self.state = self.actor.initial_state(env.config.num_agents)
+
+    @torch.inference_mode()
+    def act(self, env: MAPFEnv, obs: dict | None = None, info: dict | None = None) -> np.ndarray:
+        step = self.actor.step([env], self.state, sample=self.sample, valid_only=False)
+        self.state = step.out.state
+        return step.actions
+
+
+def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto",
+                sample: bool = False) -> ModelPolicy:
+    """The policy of a checkpoint (checked against dim and pred_step), or the shipped model."""
+    if checkpoint is None:
+        path = shipped_model_path(dim, pred_step)
+        if not path.is_file():
+            raise CheckpointError(f"no shipped model for {dim}D with pred_step {pred_step} (shipped: 2D/3D with "
+                                  "pred_step 0 and 2); train one and pass --checkpoint RUN/checkpoint.pt")
+    else:
+        path = Path(checkpoint)
+    payload = read_checkpoint(path)
+    net, cfg = network_from(payload, dim=dim, pred_step=pred_step, what=str(path))
+    return ModelPolicy(net, cfg, pick_device(device), sample=sample, source=str(path))

@@ -1,0 +1,96 @@
+"""The PRIMALc prediction phase (paper section 6, Algorithm 2), batched over every agent of every team.
+
+Before each real step, every agent rolls its own network forward ``pred_step`` steps in a mirror of the
+world where all other agents stand still (each agent in its own mirror: it sees the others at their
+real cells, and never its own real cell as an obstacle once it has left it). During the prediction the
+prediction channels show the neighbours standing still (the paper's initialisation). Prediction actions
+are drawn by Boltzmann selection over the valid actions, or greedily. The recurrent state used here is a
+copy: it never leaks into the real step's state. The predicted cells then fill the real observation's
+prediction channels (``MAPFEnv.set_prediction_cells``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from primalctl import _native
+from primalctl.core.env import MAPFEnv
+from primalctl.core.observation import BASE_CHANNELS, Observer
+from primalctl.models.network import PrimalNet
+
+
+def action_offsets(env: MAPFEnv) -> np.ndarray:
+    """Flat-cell offset of each action on the environment's padded grid."""
+    strides = env.grid.strides
+    offs = [0]
+    for s in strides:
+        offs += [int(s), -int(s)]
+    return np.asarray(offs, dtype=np.int64)
+
+
+class MirrorObserver:
+    """Observations of each agent standing at a given cell of its own mirror world."""
+
+    def __init__(self, env: MAPFEnv) -> None:
+        self.observer = Observer(env.spec_obs, env.config.num_agents)
+        self.radius = env.spec_obs.view_size // 2
+
+    def observe(self, env: MAPFEnv, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        grid, occ, obs = env.grid, env.occ, self.observer
+        _native.observe(grid.blocked, grid.pad, self.radius, occ.occ, env.goal_owner, cells, env.goal_cells, None,
+                        obs.view, obs.goal, obs.valid)
+        real = occ.cells
+        moved = np.flatnonzero(cells != real)
+        if moved.size:  # the agent's own real cell is empty in its mirror
+            delta = grid.positions(real[moved]) - grid.positions(cells[moved])
+            inside = (np.abs(delta) <= self.radius).all(axis=1)
+            side = 2 * self.radius + 1
+            flat = np.ravel_multi_index(tuple((delta[inside] + self.radius).T), (side,) * env.config.dim)
+            agents_ch = obs.view[:, 1].reshape(len(cells), -1)
+            agents_ch[moved[inside], flat] = 0
+            offs = action_offsets(env)
+            back = (cells[moved, None] + offs[None, :]) == real[moved, None]
+            rows, acts = np.nonzero(back)
+            obs.valid[moved[rows], acts] = 1
+        if obs.view.shape[1] > BASE_CHANNELS:  # neighbours standing still in every prediction channel
+            obs.view[:, BASE_CHANNELS:] = obs.view[:, 1:2]
+        return obs.view, obs.goal, obs.valid
+
+
+def select_actions(logits: torch.Tensor, valid: torch.Tensor, greedy: bool,
+                   generator: torch.Generator | None) -> torch.Tensor:
+    """Greedy or Boltzmann choice among valid actions (stay is always valid)."""
+    masked = logits.masked_fill(~valid, float("-inf"))
+    if greedy:
+        return masked.argmax(dim=1)
+    probs = torch.softmax(masked, dim=1)
+    return torch.multinomial(probs, 1, generator=generator).squeeze(1)
+
+
+def to_tensors(views: list[np.ndarray], goals: list[np.ndarray], device: torch.device) -> tuple[torch.Tensor, ...]:
+    view = torch.from_numpy(np.concatenate(views)).to(device=device, dtype=torch.float32)
+    goal = torch.from_numpy(np.concatenate(goals)).to(device)
+    return view, goal
+
+
+@torch.no_grad()
+def predict_cells(net: PrimalNet, envs: list[MAPFEnv], mirrors: list[MirrorObserver],
+                  state: tuple[torch.Tensor, torch.Tensor], steps: int, greedy: bool,
+                  generator: torch.Generator | None, device: torch.device) -> list[np.ndarray]:
+    """(N_e, steps) predicted cells per environment, all teams in one forward pass per prediction step."""
+    cells = [env.occ.cells.copy() for env in envs]
+    sizes = np.cumsum([0] + [len(c) for c in cells])
+    h = (state[0].clone(), state[1].clone())
+    out = [np.empty((len(c), steps), dtype=np.int64) for c in cells]
+    for k in range(steps):
+        observed = [m.observe(env, c) for m, env, c in zip(mirrors, envs, cells, strict=True)]
+        view, goal = to_tensors([o[0] for o in observed], [o[1] for o in observed], device)
+        valid = torch.from_numpy(np.concatenate([o[2] for o in observed])).to(device).bool()
+        res = net(view, goal, h)
+        h = res.state
+        actions = select_actions(res.logits, valid, greedy, generator).cpu().numpy()
+        for e, env in enumerate(envs):
+            cells[e] = cells[e] + action_offsets(env)[actions[sizes[e]:sizes[e + 1]]]
+            out[e][:, k] = cells[e]
+    return out

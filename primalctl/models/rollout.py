@@ -1,0 +1,148 @@
+"""Collecting experience: several environments (workers) stepped in lock-step with one batched actor.
+
+Each worker runs episodes of PRIMAL's two kinds: reinforcement learning (actions sampled among valid ones)
+and, with probability ``il_prob``, imitation (the expert's actions replayed in the environment, the
+network still run so that PRIMALc's prediction maps and the recurrent state follow the current policy).
+A rollout stops after ``rollout`` steps or when a worker's episode ends; each worker's slice of it is a
+Segment, the unit of one n-step update.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from primalctl.core.env import MAPFEnv
+from primalctl.models.actor import State, TeamActor
+from primalctl.models.config import TrainConfig
+from primalctl.models.prediction import to_tensors
+from primalctl.models.worlds import WorldSource, paths_to_actions
+
+
+@dataclass
+class Segment:
+    imitation: bool
+    state0: State
+    view: list[np.ndarray] = field(default_factory=list)
+    goal: list[np.ndarray] = field(default_factory=list)
+    valid: list[np.ndarray] = field(default_factory=list)
+    blocking: list[np.ndarray] = field(default_factory=list)
+    actions: list[np.ndarray] = field(default_factory=list)
+    rewards: list[np.ndarray] = field(default_factory=list)
+    terminal: bool = False
+    bootstrap: np.ndarray | None = None  # V(s_T) per agent (zeros when terminal)
+
+    def __len__(self) -> int:
+        return len(self.actions)
+
+
+@dataclass
+class EpisodeStats:
+    imitation: bool
+    success: bool
+    length: int
+    reward: float  # mean per agent
+
+
+@dataclass
+class Slot:
+    """One worker: its environment, current episode and recurrent state."""
+
+    env: MAPFEnv | None = None
+    imitation: bool = False
+    expert: np.ndarray | None = None  # (T, N) expert actions
+    expert_paths: np.ndarray | None = None
+    state: State | None = None
+    t: int = 0
+    reward: float = 0.0
+    running: bool = False
+
+
+class Collector:
+    def __init__(self, cfg: TrainConfig, actor: TeamActor, source: WorldSource, rng: np.random.Generator) -> None:
+        self.cfg, self.actor, self.source, self.rng = cfg, actor, source, rng
+        self.slots = [Slot() for _ in range(cfg.workers)]
+        self.mismatches = 0
+
+    def _env_for(self, world) -> MAPFEnv:
+        w = self.cfg.world
+        return MAPFEnv(world=world, view_size=w.view_size, max_steps=w.max_steps, pred_steps=self.cfg.pred_step,
+                       training=True, blocking=True, copy_obs=False)
+
+    def _start(self, slot: Slot) -> None:
+        demo = self.source.demonstration(self.rng) if self.rng.random() < self.cfg.il_prob else None
+        world = demo[0] if demo else self.source.world(self.rng)
+        if slot.env is not None:
+            self.actor.forget(slot.env)
+        slot.env = self._env_for(world)
+        slot.env.reset(options={"world": world})
+        slot.imitation = demo is not None
+        slot.expert_paths = demo[1] if demo else None
+        slot.expert = paths_to_actions(demo[1]) if demo else None
+        slot.state = self.actor.initial_state(world.num_agents)
+        slot.t, slot.reward, slot.running = 0, 0.0, True
+
+    def collect(self) -> tuple[list[Segment], list[EpisodeStats]]:
+        for slot in self.slots:
+            if not slot.running:
+                self._start(slot)
+        segs = [Segment(s.imitation, (s.state[0].clone(), s.state[1].clone())) for s in self.slots]
+        stats: list[EpisodeStats] = []
+        active = list(range(len(self.slots)))
+        for _ in range(self.cfg.rollout):
+            if not active:
+                break
+            self._advance(active, segs, stats)
+            active = [i for i in active if self.slots[i].running]
+        self._bootstrap(segs)
+        return segs, stats
+
+    def _advance(self, active: list[int], segs: list[Segment], stats: list[EpisodeStats]) -> None:
+        slots = [self.slots[i] for i in active]
+        state = (torch.cat([s.state[0] for s in slots], 1), torch.cat([s.state[1] for s in slots], 1))
+        step = self.actor.step([s.env for s in slots], state, sample=True, valid_only=True)
+        bounds = np.cumsum([0] + [s.env.config.num_agents for s in slots])
+        h, c = step.out.state
+        for k, (i, slot) in enumerate(zip(active, slots, strict=True)):
+            lo, hi = bounds[k], bounds[k + 1]
+            actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]
+            _, _, term, trunc, info = slot.env.step(actions)
+            seg = segs[i]
+            seg.view.append(step.view[lo:hi])
+            seg.goal.append(step.goal[lo:hi])
+            seg.valid.append(step.valid[lo:hi])
+            seg.blocking.append(info["blocking"].astype(np.float32))
+            seg.actions.append(np.asarray(actions, dtype=np.int64))
+            seg.rewards.append(info["rewards"])
+            slot.state = (h[:, lo:hi], c[:, lo:hi])
+            slot.t += 1
+            slot.reward += float(info["rewards"].mean())
+            if slot.imitation and not np.array_equal(slot.env.positions, slot.expert_paths[slot.t]):
+                self.mismatches += 1  # the replay diverged from the demonstration: end it here
+                trunc = True
+            if slot.imitation and slot.t >= len(slot.expert) and not term:
+                trunc = True
+            if term or trunc:
+                seg.terminal = bool(term)
+                slot.running = False
+                stats.append(EpisodeStats(slot.imitation, bool(term), slot.t, slot.reward))
+
+    @torch.no_grad()
+    def _bootstrap(self, segs: list[Segment]) -> None:
+        """V(s_T) for segments cut by the rollout length or the time limit."""
+        need = [i for i, s in enumerate(segs) if not s.terminal and len(s) and not s.imitation]
+        for i, seg in enumerate(segs):
+            if seg.terminal or seg.imitation:
+                seg.bootstrap = np.zeros(len(seg.actions[0]) if seg.actions else 0, dtype=np.float32)
+        if not need:
+            return
+        slots = [self.slots[i] for i in need]
+        state = (torch.cat([s.state[0] for s in slots], 1), torch.cat([s.state[1] for s in slots], 1))
+        view, goal, _ = self.actor.observe([s.env for s in slots], state)
+        v, g = to_tensors([view], [goal], self.actor.device)
+        values = self.actor.net(v, g, state).value.cpu().numpy()
+        bounds = np.cumsum([0] + [s.env.config.num_agents for s in slots])
+        for k, i in enumerate(need):
+            segs[i].bootstrap = values[bounds[k]:bounds[k + 1]].astype(np.float32)

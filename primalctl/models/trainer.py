@@ -1,0 +1,210 @@
+"""``primalctl train`` as a library: PRIMAL / PRIMALc advantage actor-critic with imitation episodes.
+
+Synchronous A2C in the style of PRIMAL's A3C: ``workers`` environments per process, stepped together
+with one batched actor; an update after every rollout (``rollout`` steps or an episode end). Under
+``torchrun`` every process (rank) runs its own workers and gradients are averaged with
+DistributedDataParallel (gloo on CPU, NCCL on GPU). Checkpoints are atomic and carry everything needed
+to resume exactly (weights, optimizer, counters, RNG states).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+import yaml
+
+from primalctl.config import to_dict
+from primalctl.errors import ConfigError
+from primalctl.models.actor import TeamActor
+from primalctl.models.checkpoint import network_from, read_checkpoint, save_checkpoint, spec_of
+from primalctl.models.config import TrainConfig
+from primalctl.models.losses import compute_losses, make_batch
+from primalctl.models.metrics_log import MetricsLog, plot_curves
+from primalctl.models.network import PrimalNet, build_network
+from primalctl.models.rollout import Collector, EpisodeStats
+from primalctl.models.worlds import WorldSource
+
+
+@dataclass(frozen=True)
+class Budget:
+    episodes: int | None = None
+    steps: int | None = None  # agent-steps (samples)
+    minutes: float | None = None
+
+    def reached(self, c: dict[str, Any], elapsed_s: float) -> bool:
+        return bool((self.episodes is not None and c["episodes"] >= self.episodes)
+                    or (self.steps is not None and c["samples"] >= self.steps)
+                    or (self.minutes is not None and elapsed_s >= 60 * self.minutes))
+
+
+@dataclass
+class TrainState:
+    counters: dict[str, Any] = field(default_factory=lambda: {
+        "updates": 0, "episodes": 0, "rl_episodes": 0, "il_episodes": 0, "samples": 0, "elapsed_s": 0.0})
+    recent: deque = field(default_factory=lambda: deque(maxlen=100))  # RL EpisodeStats
+    last: dict[str, Any] = field(default_factory=dict)  # the last logged row
+    interrupted: bool = False
+
+
+def pick_device(name: str) -> torch.device:
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    if name == "cuda" and not torch.cuda.is_available():
+        raise ConfigError("--device cuda: no CUDA device is visible to PyTorch; use --device cpu or auto")
+    if name not in ("cpu", "cuda"):
+        raise ConfigError(f"--device {name!r} is not one of auto, cpu, cuda")
+    return torch.device(name)
+
+
+class _Sequence(torch.nn.Module):
+    """The module DDP wraps: forward = the network over (T, B) sequences."""
+
+    def __init__(self, net: PrimalNet) -> None:
+        super().__init__()
+        self.net = net
+
+    def forward(self, view, goal, state):
+        return self.net.forward_sequence(view, goal, state)
+
+
+def _distributed() -> tuple[int, int]:
+    world = int(os.environ.get("WORLD_SIZE", "1"))
+    return (int(os.environ.get("RANK", "0")), world) if world > 1 else (0, 1)
+
+
+class Trainer:
+    def __init__(self, cfg: TrainConfig, run_dir: Path, device: str = "auto", resume: bool = False) -> None:
+        self.run_dir = Path(run_dir)
+        self.device = pick_device(device)
+        self.rank, self.world_size = _distributed()
+        if self.world_size > 1 and not torch.distributed.is_initialized():
+            backend = "nccl" if self.device.type == "cuda" else "gloo"
+            torch.distributed.init_process_group(backend)
+            if self.device.type == "cuda":
+                self.device = torch.device("cuda", int(os.environ.get("LOCAL_RANK", "0")))
+        self.state = TrainState()
+        payload = read_checkpoint(self.run_dir / "checkpoint.pt") if resume else None
+        if payload is not None:
+            self.net, self.cfg = network_from(payload, what=str(self.run_dir / "checkpoint.pt"))
+            self.state.counters.update(payload["counters"])
+        else:
+            self.cfg = cfg
+            torch.manual_seed(cfg.seed + self.rank)
+            self.net = build_network(spec_of(cfg), cfg.model)
+        self.net.to(self.device)
+        self.optimizer = self._optimizer()
+        self.rng = np.random.default_rng([self.cfg.seed, self.rank])
+        self.actor = TeamActor(self.net, self.cfg.pred_step, self.cfg.prediction, self.device,
+                               seed=self.cfg.seed * 1000 + self.rank)
+        if payload is not None:
+            self._restore(payload)
+        self.model = _Sequence(self.net)
+        if self.world_size > 1:
+            self.model = torch.nn.parallel.DistributedDataParallel(self.model)
+        self.collector = Collector(self.cfg, self.actor, WorldSource(self.cfg), self.rng)
+        self.is_main = self.rank == 0
+        if self.is_main:
+            self.run_dir.mkdir(parents=True, exist_ok=True)
+            (self.run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(self.cfg), sort_keys=False))
+        self.log = MetricsLog(self.run_dir, enabled=self.is_main)
+
+    def _optimizer(self) -> torch.optim.Optimizer:
+        cls = torch.optim.NAdam if self.cfg.optimizer == "nadam" else torch.optim.Adam
+        return cls(self.net.parameters(), lr=self.cfg.lr)
+
+    def _restore(self, payload: dict[str, Any]) -> None:
+        if payload.get("optimizer"):
+            self.optimizer.load_state_dict(payload["optimizer"])
+        rng = payload.get("rng", {})
+        if "numpy" in rng:
+            self.rng.bit_generator.state = rng["numpy"]
+        if "torch" in rng:
+            torch.set_rng_state(rng["torch"])
+        if "actor" in rng:
+            self.actor.generator.set_state(rng["actor"])
+
+    def save(self) -> None:
+        if not self.is_main:
+            return
+        rng = {"numpy": self.rng.bit_generator.state, "torch": torch.get_rng_state(),
+               "actor": self.actor.generator.get_state()}
+        save_checkpoint(self.run_dir / "checkpoint.pt", net=self.net, optimizer=self.optimizer, cfg=self.cfg,
+                        counters=self.state.counters, rng=rng)
+
+    def lr(self) -> float:
+        return self.cfg.lr / math.sqrt(1.0 + self.cfg.lr_adapt_coeff * self.state.counters["episodes"])
+
+    def update(self) -> dict[str, Any]:
+        """One rollout and one gradient step; returns the logged row."""
+        t0 = time.perf_counter()
+        segs, stats = self.collector.collect()
+        batch = make_batch(segs, self.cfg.gamma, self.device)
+        for group in self.optimizer.param_groups:
+            group["lr"] = self.lr()
+        losses = compute_losses(self.model, batch, self.cfg)
+        self.optimizer.zero_grad(set_to_none=True)
+        losses["total"].backward()
+        grad_norm = torch.nn.utils.clip_grad_norm_(self.net.parameters(), self.cfg.grad_clip)
+        self.optimizer.step()
+        return self._account(stats, batch.samples, losses, float(grad_norm), time.perf_counter() - t0)
+
+    def _account(self, stats: list[EpisodeStats], samples: int, losses: dict, grad_norm: float,
+                 seconds: float) -> dict[str, Any]:
+        c = self.state.counters
+        new = torch.tensor([len(stats), samples, sum(s.imitation for s in stats)], dtype=torch.float64)
+        if self.world_size > 1:
+            torch.distributed.all_reduce(new)
+        c["updates"] += 1
+        c["episodes"] += int(new[0])
+        c["samples"] += int(new[1])
+        c["il_episodes"] += int(new[2])
+        c["rl_episodes"] = c["episodes"] - c["il_episodes"]
+        c["elapsed_s"] += seconds
+        self.state.recent.extend(s for s in stats if not s.imitation)
+        recent = list(self.state.recent)
+        row = {"update": c["updates"], "episodes": c["episodes"], "samples": c["samples"],
+               "elapsed_s": round(c["elapsed_s"], 2), "samples_per_s": int(new[1]) / max(seconds, 1e-9),
+               "lr": self.lr(), "grad_norm": grad_norm, "il_episodes": c["il_episodes"],
+               "rl_episodes": c["rl_episodes"],
+               "rl_reward": float(np.mean([s.reward for s in recent])) if recent else float("nan"),
+               "success_rate": float(np.mean([s.success for s in recent])) if recent else float("nan"),
+               "episode_length": float(np.mean([s.length for s in recent])) if recent else float("nan")}
+        row.update({f"loss_{k}": float(v.detach()) for k, v in losses.items()})
+        self.state.last = row
+        self.log.write(row)
+        return row
+
+    def _stop(self, budget: Budget, started: float) -> bool:
+        flag = torch.tensor([1.0 if budget.reached(self.state.counters, time.monotonic() - started) else 0.0])
+        if self.world_size > 1:
+            torch.distributed.all_reduce(flag)
+        return bool(flag.item() > 0)
+
+    def train(self, budget: Budget, on_update: Callable[[dict[str, Any]], None] | None = None) -> TrainState:
+        started = time.monotonic()
+        last_save = time.monotonic()
+        try:
+            while not self._stop(budget, started):
+                row = self.update()
+                if on_update:
+                    on_update(row)
+                if time.monotonic() - last_save > 60 * self.cfg.checkpoint_minutes:
+                    self.save()
+                    last_save = time.monotonic()
+        except KeyboardInterrupt:
+            self.state.interrupted = True
+        finally:
+            self.save()
+            self.log.close()
+            if self.is_main:
+                plot_curves(self.run_dir)
+        return self.state

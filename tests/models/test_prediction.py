@@ -1,0 +1,74 @@
+"""The PRIMALc prediction phase on hand-made worlds."""
+
+import numpy as np
+import torch
+
+from primalctl.core.ascii import world_from_ascii
+from primalctl.core.env import MAPFEnv
+from primalctl.models.actor import TeamActor
+from primalctl.models.config import ModelConfig
+from primalctl.models.network import build_network
+
+RIGHT = 3
+
+
+def forced_net(env, action):
+    """A network that always prefers ``action`` (zero weights, a large bias on it)."""
+    net = build_network(env.spec_obs, ModelConfig("small"))
+    with torch.no_grad():
+        net.policy.weight.zero_()
+        net.policy.bias.fill_(-10.0)
+        net.policy.bias[action] = 10.0
+    return net
+
+
+def test_prediction_maps_hold_the_neighbours_predicted_cells_in_view_only():
+    world = world_from_ascii("""
+    A....#.
+    .......
+    B......
+    .......
+    .......
+    .......
+    ......C
+    """)
+    env = MAPFEnv(world=world, view_size=5, pred_steps=2, copy_obs=False)
+    env.reset()
+    actor = TeamActor(forced_net(env, RIGHT), pred_step=2, prediction="greedy")
+    view, _, _ = actor.observe([env], actor.initial_state(3))
+    # everyone predicts two moves right (C is blocked by the border and stays)
+    a = view[0]  # A at (0,0): view rows -2..2, cols -2..2
+    assert a[4].sum() == 1 and a[4][4, 3] == 1  # B at (2,1) after one step
+    assert a[5].sum() == 1 and a[5][4, 4] == 1  # B at (2,2) after two steps
+    b = view[1]
+    assert b[4][0, 3] == 1 and b[5][0, 4] == 1 and b[4].sum() == 1  # A at (0,1), (0,2); C out of view
+    c = view[2]
+    assert c[4].sum() == 0 and c[5].sum() == 0  # nobody within C's view
+
+
+def test_prediction_treats_others_as_standing_still_and_does_not_touch_the_real_state():
+    world = world_from_ascii("AB...")
+    env = MAPFEnv(world=world, view_size=5, pred_steps=2, copy_obs=False)
+    env.reset()
+    actor = TeamActor(forced_net(env, RIGHT), pred_step=2, prediction="greedy")
+    state = actor.initial_state(2)
+    before = (state[0].clone(), state[1].clone())
+    view, _, _ = actor.observe([env], state)
+    # A cannot enter B's (static) cell: it predicts staying; B moves right twice.
+    assert view[1][4][2, 1] == 1 and view[1][5][2, 1] == 1  # B sees A predicted at (0,0) both steps
+    assert view[1][4].sum() == 1 and view[1][5].sum() == 1
+    assert view[0][4][2, 4] == 1 and view[0][4].sum() == 1  # A sees B predicted at (0,2) ...
+    assert view[0][5].sum() == 0  # ... and then at (0,3), outside A's view
+    assert torch.equal(state[0], before[0]) and torch.equal(state[1], before[1])
+    np.testing.assert_array_equal(env.positions, [[0, 0], [0, 1]])
+
+
+def test_batched_over_several_environments():
+    envs = []
+    for text in ("A..\n...\nB..", "..A\n.B."):
+        e = MAPFEnv(world=world_from_ascii(text), view_size=3, pred_steps=1, copy_obs=False)
+        e.reset()
+        envs.append(e)
+    actor = TeamActor(forced_net(envs[0], RIGHT), pred_step=1, prediction="greedy")
+    view, goal, valid = actor.observe(envs, actor.initial_state(4))
+    assert view.shape == (4, 5, 3, 3) and goal.shape == (4, 3) and valid.shape == (4, 5)
