@@ -8,6 +8,7 @@ from primalctl import __version__
 from primalctl.commands.bench import bench_app
 from primalctl.commands.dataset import dataset_app
 from primalctl.commands.demo import demo
+from primalctl.commands.eval import eval_cmd
 from primalctl.commands.gen_maps import gen_maps
 from primalctl.commands.solve_expert import solve_expert
 
@@ -34,6 +35,7 @@ def _root(version: bool = typer.Option(False, "--version", callback=_version, is
 
 app.command("gen-maps")(gen_maps)
 app.command("solve-expert")(solve_expert)
+app.command("eval")(eval_cmd)
 app.add_typer(dataset_app, name="dataset")
 app.command("demo")(demo)
 app.add_typer(bench_app, name="bench")

@@ -1,0 +1,99 @@
+"""``primalctl eval``: evaluate a team policy on worlds, beside the ODrM* expert and PRIMAL's published rates."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from primalctl.commands._common import console, progress_bar, reports_errors
+
+
+def _run(spec, policy):
+    from primalctl.evaluation.pipeline import collect, run_baseline, run_policy
+
+    with progress_bar("evaluating episodes", spec.episodes) as advance:
+        records = run_policy(spec, policy, advance)
+    baseline = None
+    if spec.baseline is not None:
+        with progress_bar(f"baseline {spec.baseline.name}", spec.episodes) as advance:
+            baseline = run_baseline(spec, advance)
+    return collect(spec, records, baseline)
+
+
+def _write_outputs(result, out: Path, policy_name: str, save_paths: Path | None, animate: int) -> list[Path]:
+    from primalctl.evaluation import report
+    from primalctl.evaluation.plots import write_plots
+
+    written = [report.write_json(result, out / "results.json"), report.write_csv(result, out / "results.csv"),
+               report.write_episodes_csv(result, out / "episodes.csv"), *write_plots(result, out, policy_name)]
+    if save_paths is not None:
+        written.append(report.save_paths(result, save_paths, policy_name))
+    if animate:
+        from primalctl.evaluation.animate import write_animation
+
+        written.append(write_animation(result.records[:animate], out / "animation.gif"))
+    return written
+
+
+@reports_errors
+def eval_cmd(
+    checkpoint: Annotated[Path | None, typer.Option(
+        help="Checkpoint of a `train` run (default: the shipped model for --dim and --pred-step).")] = None,
+    policy: Annotated[str, typer.Option(help="'model' (the trained policy) or 'shortest-path' (greedy baseline).")]
+    = "model",
+    dim: Annotated[int, typer.Option(help="World dimension: 2 or 3.")] = 2,
+    pred_step: Annotated[int, typer.Option(help="PRIMALc prediction steps of the model (0: PRIMAL).")] = 0,
+    size: Annotated[int | None, typer.Option(
+        help="Side of generated worlds (default: a world fit for the team, said in one line).")] = None,
+    density: Annotated[float | None, typer.Option(
+        help="Obstacle density of generated worlds (default 0.1 with --size).")] = None,
+    agents: Annotated[int | None, typer.Option(help="Team size (with --scen: its first K lines).")] = None,
+    episodes: Annotated[int | None, typer.Option(
+        help="Episodes per cell (default 10; with --data: all worlds; with --scen: 1).")] = None,
+    seed: Annotated[int, typer.Option(help="Seed; world k of a cell is drawn from default_rng([seed, k]).")] = 0,
+    max_steps: Annotated[int | None, typer.Option(
+        help="Step limit (default PRIMAL's: 256, 384 from side 80, 512 from side 160).")] = None,
+    data: Annotated[Path | None, typer.Option(help="Evaluate on the worlds of this dataset (.h5).")] = None,
+    map_file: Annotated[Path | None, typer.Option("--map", help="MovingAI .map (or .3dmap) file.")] = None,
+    scen: Annotated[Path | None, typer.Option(help="Its .scen file (first --agents lines).")] = None,
+    suite: Annotated[str | None, typer.Option(help="'primal': PRIMAL's test grid, --episodes per cell.")] = None,
+    suite_max_size: Annotated[int | None, typer.Option(help="Only suite cells with sides up to this.")] = None,
+    suite_max_agents: Annotated[int | None, typer.Option(help="Only suite cells with teams up to this.")] = None,
+    baseline: Annotated[str | None, typer.Option(help="'odrm': the ODrM* expert on the same instances.")] = None,
+    baseline_time_limit: Annotated[float, typer.Option(help="Seconds per baseline search.")] = 10.0,
+    baseline_inflation: Annotated[float, typer.Option(
+        help="Baseline heuristic inflation (PRIMAL's plots used 10).")] = 2.0,
+    save_paths: Annotated[Path | None, typer.Option(help="Write every episode's trajectories to this paths file.")]
+    = None,
+    animate: Annotated[int, typer.Option(help="Write DIR/animation.gif of the first K episodes.")] = 0,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for results and plots.")] = Path("eval-out"),
+    device: Annotated[str, typer.Option(help="auto, cpu or cuda (for the model).")] = "auto",
+    sample: Annotated[bool, typer.Option(help="Sample actions instead of greedy ones.")] = False,
+    workers: Annotated[int, typer.Option(help="Episodes in parallel processes.")] = 1,
+) -> None:
+    """Evaluate a policy: success, episode length, sum of costs and more per cell of worlds.
+
+    Writes a table, DIR/results.json (a list of cells), results.csv, episodes.csv and plots (success.png,
+    episode_length.png); PRIMAL's published success appears beside the cells it covers.
+    """
+    from primalctl.evaluation.baseline import BaselineSpec
+    from primalctl.evaluation.pipeline import EvalSpec
+    from primalctl.evaluation.plan import plan_outputs, policy_for
+    from primalctl.evaluation.report import results_table
+    from primalctl.evaluation.sources import WorldRequest, build_cells
+
+    cells, note = build_cells(WorldRequest(dim, size, density, agents, episodes, seed, max_steps, data, map_file,
+                                           scen, suite, suite_max_size, suite_max_agents))
+    plan_outputs(out, save_paths, animate, workers)
+    factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample)
+    if note:
+        console.print(note)
+    base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None
+    keep = -1 if save_paths is not None else animate
+    spec = EvalSpec(factory, built.name, cells, pred_step if policy == "model" else 0, workers, keep, base)
+    result = _run(spec, built)
+    console.print(results_table(result, f"primalctl eval: {built.name}"))
+    for path in _write_outputs(result, out, built.name, save_paths, animate):
+        console.print(f"wrote {path}")

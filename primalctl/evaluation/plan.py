@@ -1,0 +1,37 @@
+"""Checks ``primalctl eval`` makes before any episode runs: outputs can be written, the policy loads."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from primalctl.evaluation.cells import CellWorlds
+from primalctl.evaluation.errors import EvaluationError
+from primalctl.evaluation.policy import BatchPolicy, PolicyFactory, policy_factory
+
+
+def plan_outputs(out: Path, save_paths: Path | None, animate: int, workers: int) -> None:
+    """Create the output folder; refuse a paths file in a missing folder and negative counts."""
+    if animate < 0:
+        raise EvaluationError(f"--animate {animate} must be 0 (none) or a number of episodes")
+    if workers < 1:
+        raise EvaluationError(f"--workers {workers} must be at least 1")
+    if out.exists() and not out.is_dir():
+        raise EvaluationError(f"--out {out} is a file; give a folder for the results")
+    if save_paths is not None and not save_paths.parent.is_dir():
+        raise EvaluationError(f"cannot write {save_paths}: folder {save_paths.parent} does not exist")
+    out.mkdir(parents=True, exist_ok=True)
+
+
+def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred_step: int, device: str,
+               sample: bool) -> tuple[PolicyFactory, BatchPolicy]:
+    """The policy's factory (for worker processes) and the policy built once here (fails fast)."""
+    dims = sorted({cw.cell.dim for cw in cells})
+    if len(dims) > 1:
+        raise EvaluationError("the worlds mix 2D and 3D; evaluate one dimension at a time")
+    if pred_step < 0:
+        raise EvaluationError(f"--pred-step {pred_step} must be 0 (PRIMAL) or more (PRIMALc)")
+    if kind != "model" and checkpoint is not None:
+        raise EvaluationError(f"--checkpoint is for --policy model, not {kind}")
+    factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dims[0],
+                             pred_step=pred_step, device=device, sample=sample)
+    return factory, factory()

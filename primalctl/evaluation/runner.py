@@ -1,0 +1,95 @@
+"""One evaluation episode: a team policy on a world until every agent is on its goal or the step limit.
+
+Per step the runner times ``policy.act``, replaces actions the valid-action mask forbids by stay and
+counts them (paper 5.2; skipped for policies with ``replace_invalid = False``), counts the moves the
+collision model refused, and keeps each agent's last step off its goal, so the sum of costs needs no
+stored trajectory. Trajectories (T+1, N, D) are kept on request (for --save-paths and --animate); the
+environment refuses colliding moves, so a recorded trajectory is always legal.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from primalctl.core.env import MAPFEnv
+from primalctl.core.world import World
+from primalctl.evaluation.policy import BatchPolicy
+
+
+@dataclass(frozen=True)
+class EpisodeRecord:
+    """What happened in one episode (raw counts; ``metrics.episode_metrics`` turns them into rates)."""
+
+    world: World
+    max_steps: int
+    success: bool  # all agents on their goals at the same time, within max_steps
+    steps: int  # environment steps taken
+    sum_of_costs: int  # per agent: last step off its goal + 1 (core.paths.costs)
+    makespan: int  # the largest of those
+    on_goal_fraction: float  # at the end of the episode
+    collisions: int  # refused moves, summed over agents and steps
+    invalid_actions: int  # actions the valid-action mask forbade (replaced by stay)
+    step_times: np.ndarray  # (steps,) seconds spent in policy.act per step
+    paths: np.ndarray | None  # (steps+1, N, D) when kept
+
+
+def replace_invalid(actions: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, int]:
+    """Actions with every one the mask (N, A) forbids (or out of range) set to stay; and their count."""
+    actions = np.asarray(actions, dtype=np.int64).reshape(-1)
+    in_range = (actions >= 0) & (actions < valid.shape[1])
+    allowed = in_range & valid[np.arange(len(actions)), np.where(in_range, actions, 0)]
+    return np.where(allowed, actions, 0), int((~allowed).sum())
+
+
+class _Recorder:
+    """Trajectory (optional) and each agent's last step off its goal."""
+
+    def __init__(self, env: MAPFEnv, max_steps: int, keep: bool) -> None:
+        world = env.world
+        self.goals = world.goals
+        self.last_off = np.full(world.num_agents, -1, dtype=np.int64)
+        dtype = np.int16 if max(world.shape) < 2**15 else np.int32
+        self.paths = np.empty((max_steps + 1, world.num_agents, world.dim), dtype) if keep else None
+        self.record(env, 0)
+
+    def record(self, env: MAPFEnv, t: int) -> None:
+        positions = env.positions
+        self.last_off[(positions != self.goals).any(axis=1)] = t
+        if self.paths is not None:
+            self.paths[t] = positions
+
+    def costs(self) -> tuple[int, int]:
+        per_agent = self.last_off + 1
+        return int(per_agent.sum()), int(per_agent.max(initial=0))
+
+
+def run_episode(policy: BatchPolicy, world: World, max_steps: int, *, pred_steps: int = 0, view_size: int = 11,
+                keep_paths: bool = False) -> EpisodeRecord:
+    """Roll ``policy`` on ``world`` for at most ``max_steps`` steps."""
+    env = MAPFEnv(world=world, max_steps=max_steps, pred_steps=pred_steps, view_size=view_size, copy_obs=False)
+    obs, info = env.reset(options={"world": world})
+    policy.reset(env)
+    masked = getattr(policy, "replace_invalid", True)
+    rec = _Recorder(env, max_steps, keep_paths)
+    times = np.zeros(max_steps)
+    collisions = invalid = 0
+    done = bool(info["on_goal"].all())
+    success = done
+    while not done:
+        t0 = time.perf_counter()
+        actions = policy.act(env, obs, info)
+        times[env.steps] = time.perf_counter() - t0
+        if masked:
+            actions, bad = replace_invalid(actions, info["valid_actions"])
+            invalid += bad
+        obs, _, success, truncated, info = env.step(actions)
+        collisions += int(info["collisions"].sum())
+        rec.record(env, env.steps)
+        done = success or truncated
+    soc, makespan = rec.costs()
+    paths = rec.paths[: env.steps + 1].copy() if rec.paths is not None else None
+    return EpisodeRecord(world, max_steps, bool(success), env.steps, soc, makespan, float(info["on_goal"].mean()),
+                         collisions, invalid, times[: env.steps].copy(), paths)

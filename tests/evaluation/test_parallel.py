@@ -1,0 +1,19 @@
+"""Episodes over worker processes give the same results, in the same order, as one process."""
+
+import numpy as np
+
+from primalctl.evaluation.cells import generated_cell
+from primalctl.evaluation.pipeline import EvalSpec, evaluate
+from primalctl.evaluation.policy import policy_factory
+
+
+def test_two_workers_equal_one():
+    cells = [generated_cell(2, 10, 0.2, 6, 3, seed=2), generated_cell(2, 12, 0.1, 8, 2, seed=2)]
+    factory = policy_factory("shortest-path")
+    runs = [evaluate(EvalSpec(factory, "shortest-path", cells, workers=w, keep_paths=-1)) for w in (1, 2)]
+    assert runs[0].rows()[0].keys() == runs[1].rows()[0].keys()
+    for a, b in zip(runs[0].rows(), runs[1].rows(), strict=True):
+        assert {k: v for k, v in a.items() if "time" not in k} == {k: v for k, v in b.items() if "time" not in k}
+    for ra, rb in zip(runs[0].records, runs[1].records, strict=True):
+        np.testing.assert_array_equal(ra.paths, rb.paths)
+        np.testing.assert_array_equal(ra.world.starts, rb.world.starts)
