@@ -126,15 +126,15 @@ def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
 
 def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool) -> BatchPolicy:
     """The trained model (``primalctl.models.policy.load_policy``); checkpoint None: the shipped one."""
+    path = Path(checkpoint) if checkpoint is not None else None
+    if path is not None and not path.is_file():
+        raise EvaluationError(f"checkpoint {path} does not exist; give a train run's checkpoint.pt")
     try:
         from primalctl.models.policy import load_policy
     except ModuleNotFoundError as exc:
         missing = exc.name or "primalctl.models"
         raise EvaluationError(f"the model policy needs {missing}, which is not installed here; "
                               "use --policy shortest-path or install primalctl with torch") from None
-    path = Path(checkpoint) if checkpoint is not None else None
-    if path is not None and not path.is_file():
-        raise EvaluationError(f"checkpoint {path} does not exist; give a train run's checkpoint.pt")
     try:
         return load_policy(path, dim=dim, pred_step=pred_step, device=device, sample=sample)
     except PrimalError:

@@ -1,0 +1,164 @@
+"""`primalctl eval` end to end on tiny worlds: table, JSON, CSV, plots, saved paths, GIF, baseline, suite, errors."""
+
+import importlib.util
+import json
+
+import pytest
+from PIL import Image
+from typer.testing import CliRunner
+
+from primalctl.cli import app
+from primalctl.core.paths import validate_paths
+from primalctl.core.pathsfile import count_episodes, read_episode
+
+runner = CliRunner()
+HAS_MODELS = importlib.util.find_spec("primalctl.models") is not None
+CELL_KEYS = {"success_rate", "episodes", "agents", "mean_episode_length", "mean_sum_of_costs", "dim", "size",
+             "shape", "density", "source", "map", "max_steps"}
+
+
+def run_eval(*args):
+    return runner.invoke(app, ["eval", "--policy", "shortest-path", *map(str, args)])
+
+
+def ok(res):
+    assert res.exit_code == 0, res.output
+    return res
+
+
+def one_line_error(res, fragment):
+    assert res.exit_code == 2, res.output
+    lines = [ln for ln in res.output.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1 and "Traceback" not in res.output, res.output
+    assert fragment in lines[0], lines[0]
+
+
+def test_tiny_world_writes_table_json_csv_plots_paths_and_gif(tmp_path):
+    out, paths = tmp_path / "out", tmp_path / "paths.h5"
+    res = ok(run_eval("--size", 10, "--density", 0.1, "--agents", 4, "--episodes", 4, "--out", out,
+                      "--save-paths", paths, "--animate", 2))
+    assert "success" in res.output and "2D 10x10 d=0.10" in res.output and "PRIMAL pub." in res.output
+    cells = json.loads((out / "results.json").read_text())
+    assert isinstance(cells, list) and len(cells) == 1
+    cell = cells[0]
+    assert CELL_KEYS <= cell.keys()
+    assert (cell["agents"], cell["episodes"], cell["size"], cell["density"]) == (4, 4, 10, 0.1)
+    assert cell["policy"] == "shortest-path" and cell["primal_published_success"] == 1.0
+    assert 0.0 <= cell["success_rate"] <= 1.0
+    csv_lines = (out / "results.csv").read_text().splitlines()
+    assert csv_lines[0].startswith("dim,shape,density,agents") and len(csv_lines) == 2
+    assert len((out / "episodes.csv").read_text().splitlines()) == 5
+    for png in ("success.png", "episode_length.png"):
+        assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert count_episodes(paths) == 4
+    for i in range(4):
+        ep = read_episode(paths, i)
+        report = validate_paths(ep.world, ep.paths, require_goals=ep.attrs["success"])
+        assert report.valid, report.problem
+        assert ep.attrs["policy"] == "shortest-path" and ep.paths.shape[0] == ep.attrs["steps"] + 1
+    gif = Image.open(out / "animation.gif")
+    assert gif.format == "GIF" and gif.n_frames > 2
+
+
+def test_3d_world_and_animation(tmp_path):
+    out = tmp_path / "o3"
+    ok(run_eval("--dim", 3, "--size", 5, "--density", 0.1, "--agents", 3, "--episodes", 1, "--max-steps", 12,
+                "--out", out, "--animate", 1))
+    cell = json.loads((out / "results.json").read_text())[0]
+    assert cell["dim"] == 3 and cell["shape"] == [5, 5, 5] and cell["primal_published_success"] is None
+    assert Image.open(out / "animation.gif").n_frames > 1
+
+
+def test_odrm_baseline_beside_the_policy(tmp_path):
+    out = tmp_path / "b"
+    res = ok(run_eval("--size", 8, "--density", 0.1, "--agents", 3, "--episodes", 3, "--baseline", "odrm",
+                      "--baseline-time-limit", 2, "--out", out))
+    assert "ODrM* succ" in res.output
+    cell = json.loads((out / "results.json").read_text())[0]
+    assert cell["baseline"] == "odrm" and cell["baseline_success_rate"] == 1.0
+    assert cell["baseline_mean_episode_length"] <= cell["max_steps"]
+    assert cell["baseline_mean_soc_ratio"] >= 1.0
+
+
+def test_suite_cut_down_to_tiny_cells(tmp_path):
+    out = tmp_path / "s"
+    ok(run_eval("--suite", "primal", "--suite-max-size", 10, "--suite-max-agents", 8, "--episodes", 2,
+                "--max-steps", 40, "--out", out))
+    cells = json.loads((out / "results.json").read_text())
+    assert [(c["size"], c["density"], c["agents"]) for c in cells] == [
+        (10, d, a) for d in (0.0, 0.1, 0.2, 0.3) for a in (4, 8)]
+    assert all(c["primal_published_success"] is not None and c["episodes"] == 2 for c in cells)
+
+
+def test_agents_alone_picks_a_world_and_says_so(tmp_path):
+    res = ok(run_eval("--agents", 30, "--episodes", 1, "--max-steps", 10, "--out", tmp_path / "a"))
+    assert "world chosen for 30 agents: 2D 40x40, density 0.0" in res.output
+    cell = json.loads((tmp_path / "a" / "results.json").read_text())[0]
+    assert cell["size"] == 40 and cell["density"] == 0.0
+
+
+def test_map_and_scen(tmp_path):
+    (tmp_path / "m.map").write_text("type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n")
+    scen = ["version 1"] + [f"0\tm.map\t4\t3\t{sx}\t{sy}\t{gx}\t{gy}\t0"
+                            for sx, sy, gx, gy in ((0, 0, 3, 2), (3, 0, 0, 2))]
+    (tmp_path / "m.scen").write_text("\n".join(scen) + "\n")
+    out = tmp_path / "mo"
+    ok(run_eval("--map", tmp_path / "m.map", "--scen", tmp_path / "m.scen", "--agents", 2, "--out", out))
+    cell = json.loads((out / "results.json").read_text())[0]
+    assert cell["source"] == "map" and cell["map"] == "m.map" and cell["shape"] == [3, 4] and cell["episodes"] == 1
+
+
+def test_dataset_worlds(tmp_path):
+    data = tmp_path / "w.h5"
+    ok(runner.invoke(app, ["gen-maps", "--size", "8", "--density", "0.1", "--agents", "3", "--count", "3",
+                           "--out", str(data)]))
+    out = tmp_path / "d"
+    ok(run_eval("--data", data, "--out", out))
+    cell = json.loads((out / "results.json").read_text())[0]
+    assert cell["source"] == "dataset" and cell["episodes"] == 3 and cell["agents"] == 3
+
+
+def test_two_workers_give_the_same_results(tmp_path):
+    rows = []
+    for w in (1, 2):
+        ok(run_eval("--size", 10, "--agents", 5, "--episodes", 3, "--workers", w, "--out", tmp_path / str(w)))
+        cell = json.loads((tmp_path / str(w) / "results.json").read_text())[0]
+        rows.append({k: v for k, v in cell.items() if "time" not in k})
+    assert rows[0] == rows[1]
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--size", 5, "--density", 0.2, "--agents", 30], "30 agents do not fit on 20 free cells"),
+    (["--agents", 4, "--density", 1.5, "--size", 5], "density 1.5"),
+    (["--map", "x.map"], "--map needs --agents"),
+    (["--data", "missing.h5"], "does not exist"),
+    (["--suite", "primal", "--data", "x.h5"], "exclude each other"),
+    (["--agents", 4, "--size", 6, "--baseline", "cbs"], "baseline 'cbs'"),
+    (["--agents", 4, "--size", 6, "--workers", 0], "--workers 0"),
+])
+def test_bad_input_gives_one_line(tmp_path, args, fragment):
+    one_line_error(run_eval(*args, "--out", tmp_path / "e"), fragment)
+
+
+def test_unknown_policy_and_missing_checkpoint(tmp_path):
+    res = runner.invoke(app, ["eval", "--policy", "random", "--agents", "2", "--size", "5", "--out",
+                              str(tmp_path / "e")])
+    one_line_error(res, "policy 'random'")
+    res = runner.invoke(app, ["eval", "--checkpoint", str(tmp_path / "none.pt"), "--agents", "2", "--size", "5",
+                              "--out", str(tmp_path / "e")])
+    one_line_error(res, "does not exist")
+
+
+@pytest.mark.skipif(HAS_MODELS, reason="primalctl.models is installed")
+def test_model_policy_without_models_is_a_one_line_error(tmp_path):
+    res = runner.invoke(app, ["eval", "--agents", "2", "--size", "5", "--out", str(tmp_path / "e")])
+    one_line_error(res, "the model policy needs")
+
+
+@pytest.mark.skipif(not HAS_MODELS, reason="needs primalctl.models")
+def test_corrupt_checkpoint_is_a_one_line_error(tmp_path):
+    bad = tmp_path / "checkpoint.pt"
+    bad.write_bytes(b"not a checkpoint at all")
+    res = runner.invoke(app, ["eval", "--checkpoint", str(bad), "--agents", "2", "--size", "5",
+                              "--out", str(tmp_path / "e")])
+    one_line_error(res, str(bad))
