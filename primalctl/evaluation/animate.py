@@ -62,7 +62,7 @@ class _View3D:
         world = rec.world
         self.ax = fig.add_subplot(111, projection="3d")
         obs = np.argwhere(world.obstacles)
-        self.ax.scatter(obs[:, 0], obs[:, 1], obs[:, 2], s=2, c="0.6", alpha=0.25, depthshade=False)
+        self.ax.scatter(obs[:, 0], obs[:, 1], obs[:, 2], s=6, c="0.5", alpha=0.35, depthshade=False)
         self.colours = _colours(world.num_agents)
         g = world.goals
         self.ax.scatter(g[:, 0], g[:, 1], g[:, 2], s=30, marker="s", facecolors="none", edgecolors=self.colours)
