@@ -162,3 +162,62 @@ def test_corrupt_checkpoint_is_a_one_line_error(tmp_path):
     res = runner.invoke(app, ["eval", "--checkpoint", str(bad), "--agents", "2", "--size", "5",
                               "--out", str(tmp_path / "e")])
     one_line_error(res, str(bad))
+
+
+class FakeModels:
+    """Stands in for primalctl.models.policy: records load_policy's arguments, checks the prediction channels."""
+
+    def __init__(self, fail=None):
+        self.calls, self.fail = [], fail
+
+    def load_policy(self, checkpoint, *, dim, pred_step, device, sample):
+        from primalctl.evaluation.policy import ShortestPathBaseline
+
+        self.calls.append((checkpoint, dim, pred_step, device, sample))
+        if self.fail:
+            raise self.fail
+        models = self
+
+        class Checked(ShortestPathBaseline):
+            name = "fake-model"
+
+            def act(self, env, obs, info):
+                models.channels = obs["view"].shape[1]
+                return super().act(env, obs, info)
+
+        return Checked()
+
+
+def install_fake(monkeypatch, fake):
+    import sys
+    import types
+
+    module = types.ModuleType("primalctl.models.policy")
+    module.load_policy = fake.load_policy
+    monkeypatch.setitem(sys.modules, "primalctl.models", types.ModuleType("primalctl.models"))
+    monkeypatch.setitem(sys.modules, "primalctl.models.policy", module)
+
+
+def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, monkeypatch):
+    fake = FakeModels()
+    install_fake(monkeypatch, fake)
+    ckpt = tmp_path / "checkpoint.pt"
+    ckpt.write_bytes(b"weights")
+    res = runner.invoke(app, ["eval", "--checkpoint", str(ckpt), "--pred-step", "2", "--device", "cpu", "--sample",
+                              "--size", "8", "--agents", "3", "--episodes", "1", "--out", str(tmp_path / "m")])
+    ok(res)
+    assert fake.calls == [(ckpt, 2, 2, "cpu", True)]
+    assert fake.channels == 4 + 2
+    assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model"
+    ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--dim", "3",
+                           "--out", str(tmp_path / "m3")]))
+    assert fake.calls[-1] == (None, 3, 0, "auto", False)
+
+
+def test_unreadable_checkpoint_is_one_line_naming_it(tmp_path, monkeypatch):
+    install_fake(monkeypatch, FakeModels(fail=RuntimeError("invalid load key, 'n'.\nmore detail")))
+    bad = tmp_path / "checkpoint.pt"
+    bad.write_bytes(b"not a checkpoint at all")
+    res = runner.invoke(app, ["eval", "--checkpoint", str(bad), "--agents", "2", "--size", "5",
+                              "--out", str(tmp_path / "e")])
+    one_line_error(res, f"checkpoint {bad} cannot be loaded (RuntimeError: invalid load key")
