@@ -52,7 +52,7 @@ def eval_cmd(
     agents: Annotated[int | None, typer.Option(help="Team size (with --scen: its first K lines).")] = None,
     episodes: Annotated[int | None, typer.Option(
         help="Episodes per cell (default 10; with --data: all worlds; with --scen: 1).")] = None,
-    seed: Annotated[int, typer.Option(help="Seed; world k of a cell is drawn from default_rng([seed, k]).")] = 0,
+    seed: Annotated[int, typer.Option(help="Seed; world k of a cell is drawn from default_rng((seed, k)).")] = 0,
     max_steps: Annotated[int | None, typer.Option(
         help="Step limit (default PRIMAL's: 256, 384 from side 80, 512 from side 160).")] = None,
     data: Annotated[Path | None, typer.Option(help="Evaluate on the worlds of this dataset (.h5).")] = None,
