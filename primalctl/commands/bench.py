@@ -88,3 +88,51 @@ OD_MSTAR3_REFERENCE = {
     "40x40 d0.1 n32": (20, 0.93), "40x40 d0.2 n64": (10, 0.89), "40x40 d0.3 n32": (10, 0.35),
     "80x80 d0.1 n128": (10, 8.5), "80x80 d0.2 n256": (10, 17.3), "160x160 d0.0 n512": (0, 171),
 }
+
+
+def _cases_table(title: str, rows: list[dict], columns: list[str]) -> Table:
+    table = Table(title=title)
+    for col in columns:
+        table.add_column(col, justify="right")
+    for r in rows:
+        table.add_row(*(f"{r[c]:,.1f}" if isinstance(r[c], float) else str(r[c]) for c in columns))
+    return table
+
+
+@bench_app.command("train")
+@reports_errors
+def bench_train(
+    device: Annotated[str, typer.Option(help="auto, cpu or cuda.")] = "cpu",
+    updates: Annotated[int, typer.Option(help="Timed updates per case (after one warm-up).")] = 3,
+    quick: Annotated[bool, typer.Option(help="Small rollouts only (a smoke run).")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+) -> None:
+    """Training samples (agent-steps) per second: 2D/3D, small/paper presets, pred_step 0 and 2."""
+    from primalctl.bench.model_bench import run_train_bench
+
+    result = run_train_bench(device=device, updates=updates, quick=quick)
+    if as_json:
+        print_json(result)
+        return
+    console.print(_cases_table(f"bench train ({result['device']}, {result['torch_threads']} threads)",
+                               result["cases"], ["dim", "preset", "pred_step", "workers", "agents", "samples_per_s"]))
+
+
+@bench_app.command("eval")
+@reports_errors
+def bench_eval(
+    device: Annotated[str, typer.Option(help="auto, cpu or cuda.")] = "cpu",
+    agents: Annotated[int, typer.Option(help="Team size.")] = 1000,
+    steps: Annotated[int, typer.Option(help="Timed steps per case (median reported).")] = 10,
+    quick: Annotated[bool, typer.Option(help="Only the small 2D cases.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+) -> None:
+    """Milliseconds per whole environment step (inference included) for a team of 1000 agents."""
+    from primalctl.bench.model_bench import run_eval_bench
+
+    result = run_eval_bench(device=device, agents=agents, steps=steps, quick=quick)
+    if as_json:
+        print_json(result)
+        return
+    console.print(_cases_table(f"bench eval: {agents} agents ({result['device']})", result["cases"],
+                               ["dim", "preset", "pred_step", "world", "ms_per_step", "inference_ms"]))

@@ -89,7 +89,7 @@ def _mean(x: torch.Tensor, m: torch.Tensor) -> torch.Tensor:
 
 def compute_losses(model: torch.nn.Module, batch: Batch, cfg: TrainConfig) -> dict[str, torch.Tensor]:
     """``model`` maps (view, goal, state) sequences to NetOutput (PrimalNet.forward_sequence or its DDP)."""
-    out = model(batch.view, batch.goal, batch.state0)
+    out = model(batch.view, batch.goal, batch.state0, batch.mask)
     w = cfg.loss
     mask = batch.mask.flatten()
     il = batch.imitation.flatten()

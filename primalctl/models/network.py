@@ -80,12 +80,22 @@ class PrimalNet(nn.Module):
         out, state = self.lstm(self.features(view, goal).unsqueeze(0), state)
         return self._heads(out.squeeze(0), state)
 
-    def forward_sequence(self, view: torch.Tensor, goal: torch.Tensor,
-                         state: tuple[torch.Tensor, torch.Tensor]) -> NetOutput:
-        """T steps for B agents: view (T, B, C, V..), goal (T, B, D+1); outputs flattened to (T*B, ...)."""
+    def forward_sequence(self, view: torch.Tensor, goal: torch.Tensor, state: tuple[torch.Tensor, torch.Tensor],
+                         mask: torch.Tensor | None = None) -> NetOutput:
+        """T steps for B agents: view (T, B, C, V..), goal (T, B, D+1); outputs flattened to (T*B, ...).
+
+        ``mask`` (T, B): only the real steps go through the encoder (padding after a sequence's end is
+        skipped; the LSTM sees zeros there, which only affects outputs the losses ignore).
+        """
         t, b = view.shape[:2]
-        feats = self.features(view.flatten(0, 1), goal.flatten(0, 1)).view(t, b, -1)
-        out, state = self.lstm(feats, state)
+        flat_view, flat_goal = view.flatten(0, 1), goal.flatten(0, 1)
+        if mask is None:
+            feats = self.features(flat_view, flat_goal)
+        else:
+            idx = mask.flatten().nonzero().squeeze(1)
+            packed = self.features(flat_view[idx], flat_goal[idx])
+            feats = packed.new_zeros(t * b, packed.shape[1]).index_copy(0, idx, packed)
+        out, state = self.lstm(feats.view(t, b, -1), state)
         return self._heads(out.flatten(0, 1), state)
 
     def _heads(self, h: torch.Tensor, state: tuple[torch.Tensor, torch.Tensor]) -> NetOutput:

@@ -85,28 +85,39 @@ class Collector:
         slot.t, slot.reward, slot.running = 0, 0.0, True
 
     def collect(self) -> tuple[list[Segment], list[EpisodeStats]]:
+        """``rollout`` lock-steps of every worker; a worker whose episode ends starts the next at once."""
+        segs: list[Segment] = []
+        open_seg: list[Segment] = []
         for slot in self.slots:
             if not slot.running:
                 self._start(slot)
-        segs = [Segment(s.imitation, (s.state[0].clone(), s.state[1].clone())) for s in self.slots]
+            open_seg.append(self._segment(slot, segs))
         stats: list[EpisodeStats] = []
-        active = list(range(len(self.slots)))
         for _ in range(self.cfg.rollout):
-            if not active:
-                break
-            self._advance(active, segs, stats)
-            active = [i for i in active if self.slots[i].running]
-        self._bootstrap(segs)
-        return segs, stats
+            ended = self._advance(open_seg, stats)
+            self._bootstrap([i for i in ended if not open_seg[i].terminal], open_seg)
+            for i in ended:
+                self._start(self.slots[i])
+                open_seg[i] = self._segment(self.slots[i], segs)
+        self._bootstrap([i for i, seg in enumerate(open_seg) if len(seg)], open_seg)
+        return [s for s in segs if len(s)], stats
 
-    def _advance(self, active: list[int], segs: list[Segment], stats: list[EpisodeStats]) -> None:
-        slots = [self.slots[i] for i in active]
+    @staticmethod
+    def _segment(slot: Slot, segs: list[Segment]) -> Segment:
+        seg = Segment(slot.imitation, (slot.state[0].clone(), slot.state[1].clone()))
+        segs.append(seg)
+        return seg
+
+    def _advance(self, segs: list[Segment], stats: list[EpisodeStats]) -> list[int]:
+        """One step of every worker; returns the workers whose episode ended."""
+        slots = self.slots
         state = (torch.cat([s.state[0] for s in slots], 1), torch.cat([s.state[1] for s in slots], 1))
         step = self.actor.step([s.env for s in slots], state, sample=True, valid_only=True)
         bounds = np.cumsum([0] + [s.env.config.num_agents for s in slots])
         h, c = step.out.state
-        for k, (i, slot) in enumerate(zip(active, slots, strict=True)):
-            lo, hi = bounds[k], bounds[k + 1]
+        ended = []
+        for i, slot in enumerate(slots):
+            lo, hi = bounds[i], bounds[i + 1]
             actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]
             _, _, term, trunc, info = slot.env.step(actions)
             seg = segs[i]
@@ -119,23 +130,24 @@ class Collector:
             slot.state = (h[:, lo:hi], c[:, lo:hi])
             slot.t += 1
             slot.reward += float(info["rewards"].mean())
-            if slot.imitation and not np.array_equal(slot.env.positions, slot.expert_paths[slot.t]):
-                self.mismatches += 1  # the replay diverged from the demonstration: end it here
-                trunc = True
-            if slot.imitation and slot.t >= len(slot.expert) and not term:
-                trunc = True
+            if slot.imitation and (slot.t >= len(slot.expert)
+                                   or not np.array_equal(slot.env.positions, slot.expert_paths[slot.t])):
+                if not term:
+                    self.mismatches += int(slot.t < len(slot.expert))  # the replay left the demonstration
+                    trunc = True
             if term or trunc:
                 seg.terminal = bool(term)
                 slot.running = False
                 stats.append(EpisodeStats(slot.imitation, bool(term), slot.t, slot.reward))
+                ended.append(i)
+        return ended
 
     @torch.no_grad()
-    def _bootstrap(self, segs: list[Segment]) -> None:
-        """V(s_T) for segments cut by the rollout length or the time limit."""
-        need = [i for i, s in enumerate(segs) if not s.terminal and len(s) and not s.imitation]
-        for i, seg in enumerate(segs):
-            if seg.terminal or seg.imitation:
-                seg.bootstrap = np.zeros(len(seg.actions[0]) if seg.actions else 0, dtype=np.float32)
+    def _bootstrap(self, which: list[int], segs: list[Segment]) -> None:
+        """V(s_T) of the open segments of workers ``which`` (RL ones cut by rollout length or time limit)."""
+        for i in which:
+            segs[i].bootstrap = np.zeros(self.slots[i].env.config.num_agents, dtype=np.float32)
+        need = [i for i in which if not segs[i].terminal and not segs[i].imitation]
         if not need:
             return
         slots = [self.slots[i] for i in need]

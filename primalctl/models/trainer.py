@@ -72,8 +72,8 @@ class _Sequence(torch.nn.Module):
         super().__init__()
         self.net = net
 
-    def forward(self, view, goal, state):
-        return self.net.forward_sequence(view, goal, state)
+    def forward(self, view, goal, state, mask=None):
+        return self.net.forward_sequence(view, goal, state, mask)
 
 
 def _distributed() -> tuple[int, int]:

@@ -1,0 +1,95 @@
+"""``primalctl bench train`` and ``primalctl bench eval``: training samples per second, and the time of a
+whole environment step with batched inference for a thousand agents (medians over repeats)."""
+
+from __future__ import annotations
+
+import platform
+import statistics
+import time
+from pathlib import Path
+from tempfile import TemporaryDirectory
+from typing import Any
+
+import numpy as np
+import torch
+
+from primalctl import __version__
+from primalctl.config import load_config
+from primalctl.core.env import MAPFEnv
+from primalctl.core.generators import random_world
+from primalctl.models.checkpoint import spec_of
+from primalctl.models.config import ModelConfig, TrainConfig
+from primalctl.models.network import build_network, count_parameters
+from primalctl.models.policy import ModelPolicy
+from primalctl.models.trainer import Budget, Trainer, pick_device
+
+TRAIN_CASES = [(dim, preset, pred) for dim in (2, 3) for preset in ("small", "paper") for pred in (0, 2)]
+
+
+def _meta(device: torch.device) -> dict[str, Any]:
+    return {"primalctl_version": __version__, "torch": torch.__version__, "device": str(device),
+            "torch_threads": torch.get_num_threads(), "machine": platform.machine(),
+            "gpu": torch.cuda.get_device_name(0) if device.type == "cuda" else None}
+
+
+def train_case(dim: int, preset: str, pred: int, device: str, updates: int, quick: bool) -> dict[str, Any]:
+    heavy = preset == "paper" and dim == 3 and not str(device).startswith("cuda")
+    workers, agents, rollout = (1, 4, 4) if (heavy or quick) else (4, 8, 32)
+    cfg = load_config(TrainConfig, {
+        "dim": dim, "pred_step": pred, "model": {"preset": preset}, "workers": workers, "rollout": rollout,
+        "il_prob": 0.0, "world": {"distribution": "uniform", "size": 20 if dim == 2 else 10, "density": 0.1,
+                                  "agents": agents}})
+    with TemporaryDirectory() as tmp:
+        trainer = Trainer(cfg, Path(tmp), device=device)
+        trainer.update()  # warm-up
+        rates = []
+        for _ in range(max(1, updates)):
+            t0 = time.perf_counter()
+            row = trainer.update()
+            rates.append(row["samples_per_s"] if row["samples_per_s"] > 0 else 0.0)
+            del t0
+    return {"dim": dim, "preset": preset, "pred_step": pred, "workers": workers, "agents": agents,
+            "rollout": rollout, "samples_per_s": statistics.median(rates), "repeats": rates}
+
+
+def run_train_bench(device: str = "cpu", updates: int = 3, quick: bool = False,
+                    cases: list[tuple[int, str, int]] | None = None) -> dict[str, Any]:
+    dev = pick_device(device)
+    rows = [train_case(d, p, k, str(dev), updates, quick) for d, p, k in (cases or TRAIN_CASES)]
+    return {"benchmark": "train", **_meta(dev), "cases": rows}
+
+
+def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density: float, steps: int,
+              device: torch.device, seed: int = 0) -> dict[str, Any]:
+    cfg = load_config(TrainConfig, {"dim": dim, "pred_step": pred, "model": {"preset": preset}})
+    net = build_network(spec_of(cfg), ModelConfig(preset))
+    policy = ModelPolicy(net, cfg, device)
+    world = random_world(np.random.default_rng(seed), dim, size, density, agents)
+    env = MAPFEnv(world=world, pred_steps=pred, copy_obs=False, max_steps=10**6)
+    obs, info = env.reset(options={"world": world})
+    policy.reset(env)
+    times, act_times = [], []
+    for _ in range(steps + 1):
+        t0 = time.perf_counter()
+        actions = policy.act(env, obs, info)
+        t1 = time.perf_counter()
+        actions = np.where(info["valid_actions"][np.arange(agents), actions], actions, 0)
+        obs, _, _, _, info = env.step(actions)
+        times.append(time.perf_counter() - t0)
+        act_times.append(t1 - t0)
+    times, act_times = times[1:], act_times[1:]  # the first step warms up
+    return {"dim": dim, "preset": preset, "pred_step": pred, "agents": agents, "world": f"{size}^{dim} d{density}",
+            "parameters": count_parameters(net), "ms_per_step": 1e3 * statistics.median(times),
+            "inference_ms": 1e3 * statistics.median(act_times), "steps": steps}
+
+
+def run_eval_bench(device: str = "cpu", agents: int = 1000, steps: int = 10, quick: bool = False) -> dict[str, Any]:
+    dev = pick_device(device)
+    cases = [(2, "small", 0), (2, "small", 2), (2, "paper", 0), (2, "paper", 2), (3, "small", 0), (3, "small", 2)]
+    if quick:
+        cases = cases[:2]
+    rows = []
+    for dim, preset, pred in cases:
+        size, density = (160, 0.0) if dim == 2 else (32, 0.1)
+        rows.append(eval_case(dim, preset, pred, agents, size, density, steps, dev))
+    return {"benchmark": "eval", **_meta(dev), "cases": rows, "budget_ms": {"small_pred0": 50, "small_pred2": 150}}

@@ -1,0 +1,127 @@
+"""Training: checkpoints, resume, mismatches, determinism, the CLI, bad configs, torchrun."""
+
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+import torch
+import yaml
+from typer.testing import CliRunner
+
+from primalctl.cli import app
+from primalctl.config import load_config
+from primalctl.errors import ConfigError
+from primalctl.models.checkpoint import CheckpointError, network_from, read_checkpoint
+from primalctl.models.config import TrainConfig
+from primalctl.models.policy import load_policy
+from primalctl.models.trainer import Budget, Trainer
+
+runner = CliRunner()
+TINY = {"workers": 2, "rollout": 8, "model": {"conv1": 4, "conv2": 4, "features": 8, "hidden": 16, "lstm": 16},
+        "world": {"distribution": "uniform", "size": 6, "density": 0.1, "agents": 3, "view_size": 5}}
+
+
+def tiny(**changes):
+    return load_config(TrainConfig, {**TINY, **changes})
+
+
+def test_checkpoint_round_trip(tmp_path):
+    tr = Trainer(tiny(pred_step=1), tmp_path / "run", device="cpu")
+    tr.train(Budget(steps=40))
+    payload = read_checkpoint(tmp_path / "run" / "checkpoint.pt")
+    assert payload["obs_spec"] == {"dim": 2, "view_size": 5, "pred_steps": 1}
+    assert payload["counters"]["samples"] >= 40 and payload["optimizer"] is not None
+    assert payload["primalctl_version"]
+    net, cfg = network_from(payload)
+    for a, b in zip(net.state_dict().values(), tr.net.state_dict().values(), strict=True):
+        assert torch.equal(a, b)
+    assert cfg == tr.cfg
+    files = {p.name for p in (tmp_path / "run").iterdir()}
+    assert {"checkpoint.pt", "config.yaml", "metrics.csv", "curves.png", "tensorboard"} <= files
+
+
+def test_resume_continues_counters_and_optimizer(tmp_path):
+    run = tmp_path / "run"
+    first = Trainer(tiny(), run, device="cpu")
+    first.train(Budget(episodes=3))
+    before = dict(first.state.counters)
+    step_before = first.optimizer.state_dict()["state"][0]["step"]
+    again = Trainer(None, run, device="cpu", resume=True)
+    assert again.state.counters["updates"] == before["updates"]
+    assert again.optimizer.state_dict()["state"][0]["step"] == step_before
+    again.train(Budget(episodes=before["episodes"] + 2))
+    assert again.state.counters["episodes"] >= before["episodes"] + 2
+    rows = (run / "metrics.csv").read_text().splitlines()
+    assert len(rows) - 1 == again.state.counters["updates"]  # one row per update, across both runs
+
+
+def test_same_seed_gives_the_same_first_updates(tmp_path):
+    torch.set_num_threads(1)
+    rows = []
+    for k in range(2):
+        tr = Trainer(tiny(seed=5, workers=1, il_prob=0.5), tmp_path / f"r{k}", device="cpu")
+        rows.append([tr.update()["loss_total"] for _ in range(3)])
+    assert rows[0] == rows[1]
+
+
+def test_mismatching_checkpoints_are_clear_errors(tmp_path):
+    Trainer(tiny(pred_step=2), tmp_path / "run", device="cpu").train(Budget(steps=10))
+    ckpt = tmp_path / "run" / "checkpoint.pt"
+    with pytest.raises(ConfigError, match="trained for 2D with pred_step 2, not 3D with pred_step 2"):
+        load_policy(ckpt, dim=3, pred_step=2, device="cpu")
+    with pytest.raises(ConfigError, match="not 2D with pred_step 0"):
+        load_policy(ckpt, dim=2, pred_step=0, device="cpu")
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"garbage")
+    with pytest.raises(CheckpointError, match="is not a readable checkpoint"):
+        load_policy(bad, dim=2, pred_step=2, device="cpu")
+
+
+def test_train_cli_writes_a_loadable_checkpoint_logs_and_curves(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(yaml.safe_dump(TINY))
+    out = tmp_path / "run"
+    res = runner.invoke(app, ["train", "--dim", "3", "--pred-step", "1", "--config", str(cfg), "--out", str(out),
+                              "--steps", "30", "--device", "cpu"])
+    assert res.exit_code == 0, res.output
+    assert "finished" in res.output
+    policy = load_policy(out / "checkpoint.pt", dim=3, pred_step=1, device="cpu")
+    assert policy.spec.dim == 3 and policy.spec.pred_steps == 1
+    assert (out / "curves.png").stat().st_size > 0 and (out / "metrics.csv").exists()
+    res = runner.invoke(app, ["train", "--dim", "3", "--config", str(cfg), "--out", str(out), "--steps", "30"])
+    assert res.exit_code == 2 and "already holds a run" in res.output
+    res = runner.invoke(app, ["train", "--resume", str(out), "--steps", "60", "--device", "cpu"])
+    assert res.exit_code == 0, res.output
+
+
+@pytest.mark.parametrize("content, message", [
+    ({"learning_rate": 0.1}, "learning_rate: unknown key"),
+    ({"lr": -0.1}, "lr: -0.1 must be positive"),
+    ({"model": {"preset": "huge"}}, "model.preset: 'huge' is not one of"),
+    ({"world": {"agents": "many"}}, "world.agents: expected an integer"),
+])
+def test_bad_configs_are_one_line_errors_naming_the_key(tmp_path, content, message):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(yaml.safe_dump(content))
+    res = runner.invoke(app, ["train", "--config", str(cfg), "--out", str(tmp_path / "r"), "--steps", "1"])
+    assert res.exit_code == 2, res.output
+    assert message in res.output and "Traceback" not in res.output
+    assert not (tmp_path / "r").exists()
+
+
+@pytest.mark.skipif(shutil.which("torchrun", path=os.path.dirname(sys.executable)) is None,
+                    reason="torchrun not found beside the interpreter")
+def test_torchrun_two_processes(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(yaml.safe_dump(TINY))
+    torchrun = shutil.which("torchrun", path=os.path.dirname(sys.executable))
+    cmd = [torchrun, "--standalone", "--nproc-per-node", "2", "--no-python",
+           os.path.join(os.path.dirname(sys.executable), "primalctl"), "train", "--config", str(cfg),
+           "--out", str(tmp_path / "ddp"), "--steps", "60", "--device", "cpu"]
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=240, env=env)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    payload = read_checkpoint(tmp_path / "ddp" / "checkpoint.pt")
+    assert payload["counters"]["samples"] >= 60
