@@ -55,3 +55,29 @@ def test_matches_brute_force_many(oracle, seed):
         opt = oracle(world.obstacles, world.starts, world.goals)
         for w in (1.0, 2.0):
             check(world, solve(world.obstacles, world.starts, world.goals, inflation=w), w, opt)
+
+
+# Instances where parked agents wall others off or force detours: each once broke optimality or
+# completeness of a development version of the parked-walls heuristic (see docs/expert.md).
+WALL_CASES = [
+    ([[1, 0, 1, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]],
+     [[0, 3], [2, 2], [3, 0], [2, 3]], [[3, 1], [3, 2], [2, 0], [2, 1]]),
+    ([[1, 1, 1, 0, 0], [0, 0, 0, 0, 0], [0, 0, 0, 0, 1], [1, 0, 0, 1, 0], [1, 0, 0, 1, 0]],
+     [[1, 0], [2, 1], [1, 2]], [[1, 3], [1, 0], [1, 2]]),
+    ([[0, 0, 0, 1, 0, 1], [0, 1, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0], [0, 0, 1, 0, 0, 0], [1, 0, 0, 0, 0, 0],
+      [0, 0, 0, 0, 0, 0]],
+     [[2, 5], [1, 2], [2, 0], [1, 4]], [[1, 2], [4, 5], [2, 4], [1, 3]]),
+    ([[0] * 6] * 6, [[5, 5], [1, 0], [4, 1], [2, 4]], [[3, 4], [3, 5], [2, 1], [3, 2]]),
+]
+
+
+@pytest.mark.parametrize("case", range(len(WALL_CASES)))
+def test_parked_walls_cases(oracle, case):
+    rows, starts, goals = WALL_CASES[case]
+    world = World(np.array(rows, dtype=bool), np.array(starts), np.array(goals)).validate()
+    opt = oracle(world.obstacles, world.starts, world.goals)
+    for w in (1.0, 2.0):
+        sol = solve(world.obstacles, world.starts, world.goals, inflation=w, time_limit=10.0)
+        check(world, sol, w, opt)
+        if w == 1.0:
+            assert sol.sum_of_costs == opt

@@ -8,7 +8,7 @@ namespace primalctl::expert {
 
 Status Planner::expand(int32_t v) {
     if (colset_full(verts_[v].col, k_)) {
-        const Inter root{v, verts_[v].g, 0, verts_[v].g, verts_[v].h};
+        const Inter root{v, verts_[v].g, 0, verts_[v].g, verts_[v].h, parked_mask(table_.state(v))};
         std::copy_n(table_.state(v), k_, buf_next_.begin());
         od_extend(root, buf_next_.data());
         return ctx_.budget.failure();
@@ -23,8 +23,9 @@ Status Planner::expand_split(int32_t v) {
     next = from;
     const ColSet col = verts_[v].col;
     const Problem& pb = ctx_.pb;
+    const uint32_t mask_v = parked_mask(from.data());
     for (int a = 0; a < k_; ++a)
-        if (col.empty() || col[a] < 0) next[a] = pb.policy(agents_[a], from[a]);
+        if (col.empty() || col[a] < 0) next[a] = pb.policy(agents_[a], from[a], hmap(a, mask_v));
     std::vector<int32_t> ids;
     std::vector<Enc> sub_in, sub_out;
     for (const auto& group : colset_groups(col)) {
@@ -45,6 +46,35 @@ Status Planner::expand_split(int32_t v) {
         add_conflict(v, phi);
         return ctx_.budget.failure();
     }
+    // Parked agents are walls. Whoever moved an agent here knew only some of them: a policy move the
+    // walls of v, a group's sub-planner the walls of its own group. When the walls it did not know raise
+    // the agent's distance to goal (or wall it off), the agent and a minimal set of parked agents causing
+    // that form a conflict and join the collision set, as a later collision with them would. That keeps
+    // f from rising along the policies and sub-planner paths for a reason no collision set records
+    // (which M*'s optimality needs). The set holds an agent the mover did not know, so the collision set
+    // grows.
+    const uint32_t mask_u = parked_mask(next.data());
+    if (mask_u != 0) {
+        uint32_t group_mask[32] = {};
+        if (!col.empty())
+            for (int a = 0; a < k_; ++a)
+                if (col[a] >= 0) group_mask[col[a]] |= 1u << a;
+        for (int a = 0; a < k_; ++a) {
+            if (enc_parked(next[a])) continue;
+            const uint32_t known = (!col.empty() && col[a] >= 0) ? (mask_u & group_mask[col[a]]) : mask_v;
+            if ((mask_u & ~known & ~(1u << a)) == 0) continue;
+            const int64_t x = enc_cell(next[a]);
+            const int32_t du = hmap(a, mask_u)[x];
+            if (du >= 0 && du == hmap(a, known)[x]) continue;
+            const uint32_t walls = walls_of(a, mask_u, x, du);
+            for (int b = 0; b < k_; ++b)
+                if (walls & (1u << b)) colset_join(phi, k_, a, b);
+        }
+        if (!phi.empty()) {
+            add_conflict(v, phi);
+            return ctx_.budget.failure();
+        }
+    }
     int32_t cost = 0;
     for (int a = 0; a < k_; ++a) cost += enc_parked(next[a]) ? 0 : 1;
     add_successor(v, next.data(), verts_[v].g + cost);
@@ -61,7 +91,7 @@ void Planner::od_extend(const Inter& in, const Enc* partial) {
     buf.assign(partial, partial + k_);
     Enc opts[8];
     const int n = pb.options(agent, from[d], opts);
-    const int32_t h_old = pb.h(agent, from[d]);
+    const int32_t h_old = hval(d, in.pmask, from[d]);
     for (int i = 0; i < n; ++i) {
         buf[d] = opts[i];
         if (od_conflict(k_, d, from.data(), buf.data()) >= 0) continue;
@@ -69,7 +99,9 @@ void Planner::od_extend(const Inter& in, const Enc* partial) {
         if (d + 1 == k_) {
             add_successor(in.root, buf.data(), g);
         } else {
-            const Inter child{in.root, in.root_g, d + 1, g, in.h - h_old + pb.h(agent, opts[i])};
+            const int32_t h_new = hval(d, in.pmask, opts[i]);
+            if (h_new < 0) continue;  // walled off by the root's parked agents: no plan this way
+            const Inter child{in.root, in.root_g, d + 1, g, in.h - h_old + h_new, in.pmask};
             push_inter(child, buf.data());
         }
     }

@@ -22,10 +22,80 @@ Planner& Context::planner(const std::vector<int32_t>& global_ids) {
     return ref;
 }
 
+const int32_t* Context::parked_map(int32_t agent, const std::vector<int32_t>& parked) {
+    std::vector<int32_t> key;
+    key.reserve(parked.size() + 1);
+    key.push_back(agent);
+    key.insert(key.end(), parked.begin(), parked.end());
+    auto it = map_index.find(key);
+    if (it != map_index.end()) return it->second;
+    const int64_t vol = pb.grid().volume;
+    std::vector<int64_t> walls;
+    for (int32_t p : parked) walls.push_back(pb.goal(p));
+    std::vector<int32_t> m(static_cast<size_t>(vol));
+    pb.distance_map_avoiding(agent, walls.data(), static_cast<int>(walls.size()), m.data());
+    const int32_t* base = pb.dist(agent);
+    const int32_t* out = base;
+    if (!std::equal(m.begin(), m.end(), base)) {
+        budget.charge(vol * static_cast<int64_t>(sizeof(int32_t)));
+        out = walled_maps.emplace(key, std::move(m)).first->second.data();
+    }
+    budget.charge(static_cast<int64_t>(64 + key.size() * sizeof(int32_t)));
+    map_index.emplace(std::move(key), out);
+    return out;
+}
+
 Planner::Planner(Context& ctx, std::vector<int32_t> agents)
-    : ctx_(ctx), agents_(std::move(agents)), k_(static_cast<int>(agents_.size())), table_(k_) {
+    : ctx_(ctx), pb_(ctx.pb), agents_(std::move(agents)), k_(static_cast<int>(agents_.size())), table_(k_) {
     buf_from_.resize(k_);
     buf_next_.resize(k_);
+}
+
+uint32_t Planner::parked_mask(const Enc* s) const {
+    if (k_ > kMaskAgents) return 0;
+    uint32_t m = 0;
+    for (int a = 0; a < k_; ++a)
+        if (enc_parked(s[a])) m |= 1u << a;
+    return m;
+}
+
+const int32_t* Planner::hmap(int a, uint32_t mask) {
+    mask &= ~(1u << a);
+    if (mask == 0) return ctx_.pb.dist(agents_[a]);
+    const uint32_t key = (mask << 4) | static_cast<uint32_t>(a);
+    const int32_t** slot;
+    if (k_ <= kFlatMaskAgents) {
+        if (hmaps_.empty()) {
+            hmaps_.assign(static_cast<size_t>(1) << (k_ + 4), nullptr);
+            ctx_.budget.charge(static_cast<int64_t>(hmaps_.size() * sizeof(const int32_t*)));
+        }
+        slot = &hmaps_[key];
+    } else {
+        auto it = hmaps_big_.find(key);
+        if (it == hmaps_big_.end()) {
+            it = hmaps_big_.emplace(key, nullptr).first;
+            ctx_.budget.charge(32);
+        }
+        slot = &it->second;
+    }
+    if (*slot == nullptr) {
+        std::vector<int32_t> parked;
+        for (int b = 0; b < k_; ++b)
+            if (mask & (1u << b)) parked.push_back(agents_[b]);
+        *slot = ctx_.parked_map(agents_[a], parked);
+    }
+    return *slot;
+}
+
+uint32_t Planner::walls_of(int a, uint32_t mask, int64_t cell, int32_t d) {
+    mask &= ~(1u << a);
+    for (int b = 0; b < k_; ++b) {
+        const uint32_t without = mask & ~(1u << b);
+        if (without == mask) continue;
+        const int32_t dw = hmap(a, without)[cell];
+        if (d < 0 ? dw < 0 : dw == d) mask = without;
+    }
+    return mask;
 }
 
 int32_t Planner::vertex(const Enc* s) {
@@ -34,8 +104,11 @@ int32_t Planner::vertex(const Enc* s) {
     if (!added) return id;
     Vertex v;
     v.goal = true;
+    const uint32_t mask = parked_mask(s);
     for (int a = 0; a < k_; ++a) {
-        v.h += ctx_.pb.h(agents_[a], s[a]);
+        const int32_t h = hval(a, mask, s[a]);
+        if (h < 0) v.dead = true;  // walled off from its goal by parked agents
+        else v.h += h;
         v.goal = v.goal && enc_parked(s[a]);
     }
     verts_.push_back(std::move(v));

@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <queue>
+#include <unordered_map>
 #include <vector>
 
 #include "colset.hpp"
@@ -51,6 +52,7 @@ private:
     };
     struct Inter {  // an operator-decomposition node: agents [0, depth) have moved
         int32_t root, root_g, depth, g, h;
+        uint32_t pmask;  // parked agents of the root (see hval)
     };
     struct Entry {
         double f;
@@ -66,6 +68,19 @@ private:
     };
 
     int32_t vertex(const Enc* s);
+    // Parked agents never move again, so they are walls for the others. In planners of at most
+    // kMaskAgents agents the heuristic of an unparked agent is its distance to goal around the cells of
+    // the planner's parked agents (`mask`, bit i for local agent i), -1 when walled off (no plan exists
+    // from such a state: pruned); the individual policies follow that distance. Admissible and consistent
+    // (parking only adds walls). In split expansions, walls that the mover of an agent (its policy or its
+    // group's sub-planner) did not know and that raise its distance are a conflict (see expand_split).
+    static constexpr int kMaskAgents = 12, kFlatMaskAgents = 8;
+    uint32_t parked_mask(const Enc* s) const;
+    const int32_t* hmap(int a, uint32_t mask);  // distance map of local agent a around the walls of mask
+    int32_t hval(int a, uint32_t mask, Enc e) { return enc_parked(e) ? 0 : hmap(a, mask)[enc_cell(e)]; }
+    // The agents of `mask` (a minimal subset, found greedily) that keep local agent a at distance `d` from
+    // its goal at cell `cell` (d < 0: walled off).
+    uint32_t walls_of(int a, uint32_t mask, int64_t cell, int32_t d);
     void touch(int32_t v);
     void push(int32_t v);
     void push_inter(const Inter& in, const Enc* partial);
@@ -83,6 +98,7 @@ private:
     void inherit_col(int32_t v, int32_t u);
 
     Context& ctx_;
+    const Problem& pb_;
     std::vector<int32_t> agents_;  // global ids, ascending
     int k_;
     StateTable table_;
@@ -93,6 +109,9 @@ private:
     uint32_t search_ = 0, seq_ = 0;
     int64_t transient_bytes_ = 0;  // open list and intermediates of the current search
     std::vector<std::pair<int32_t, int32_t>> work_;  // back-propagation worklist
+    // (mask << 4 | a) -> distance map, filled lazily: a flat table up to kFlatMaskAgents agents, else a hash
+    std::vector<const int32_t*> hmaps_;
+    std::unordered_map<uint32_t, const int32_t*> hmaps_big_;
     std::vector<Enc> buf_from_, buf_next_, split_next_, od_from_, od_buf_;  // scratch (no self-recursion)
 };
 
@@ -100,12 +119,17 @@ private:
 struct Context {
     Context(const Problem& problem, Budget& budget_, double inflation);
     Planner& planner(const std::vector<int32_t>& global_ids);
+    // The distance map of global agent `agent` with the goals of the (global) agents `parked` as walls;
+    // the plain map when those walls change nothing.
+    const int32_t* parked_map(int32_t agent, const std::vector<int32_t>& parked);
 
     const Problem& pb;
     Budget& budget;
     double w;
     ConflictChecker checker;
     std::map<std::vector<int32_t>, std::unique_ptr<Planner>> planners;
+    std::map<std::vector<int32_t>, std::vector<int32_t>> walled_maps;  // key: agent, then parked agents
+    std::map<std::vector<int32_t>, const int32_t*> map_index;
 };
 
 }  // namespace primalctl::expert

@@ -56,12 +56,18 @@ public:
     int64_t goal(int agent) const { return goals_[agent]; }
     int64_t memory_bytes() const { return static_cast<int64_t>(dist_.size() * sizeof(int32_t)); }
 
+    // The agent's distance map (padded volume; -1 where unreachable).
+    const int32_t* dist(int agent) const { return dist_.data() + static_cast<size_t>(agent) * grid_.volume; }
+    // The agent's distance map with the cells `walls[0..n)` blocked too, into out[volume].
+    void distance_map_avoiding(int agent, const int64_t* walls, int n, int32_t* out) const;
     // Admissible cost-to-go of one agent: its distance to goal, 0 once parked.
     int32_t h(int agent, Enc e) const {
         return enc_parked(e) ? 0 : dist_[static_cast<size_t>(agent) * grid_.volume + enc_cell(e)];
     }
     // The individual policy: park on the goal, else the first action (in action order) that gets closer.
-    Enc policy(int agent, Enc e) const;
+    Enc policy(int agent, Enc e) const { return policy(agent, e, dist(agent)); }
+    // The same along distance map `d` of this agent (a walled one, see Planner::hmap).
+    Enc policy(int agent, Enc e, const int32_t* d) const;
     // Every successor of one agent alone: writes up to 2*ndim+2 encodings, returns their number.
     int options(int agent, Enc e, Enc* out) const;
 
