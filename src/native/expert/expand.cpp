@@ -25,7 +25,7 @@ Status Planner::expand_split(int32_t v) {
     const Problem& pb = ctx_.pb;
     const uint32_t mask_v = parked_mask(from.data());
     for (int a = 0; a < k_; ++a)
-        if (col.empty() || col[a] < 0) next[a] = pb.policy(agents_[a], from[a], hmap(a, mask_v));
+        if (col.empty() || col[a] < 0) next[a] = policy(a, mask_v, from[a]);
     std::vector<int32_t> ids;
     std::vector<Enc> sub_in, sub_out;
     for (const auto& group : colset_groups(col)) {
@@ -64,8 +64,8 @@ Status Planner::expand_split(int32_t v) {
             const uint32_t known = (!col.empty() && col[a] >= 0) ? (mask_u & group_mask[col[a]]) : mask_v;
             if ((mask_u & ~known & ~(1u << a)) == 0) continue;
             const int64_t x = enc_cell(next[a]);
-            const int32_t du = hmap(a, mask_u)[x];
-            if (du >= 0 && du == hmap(a, known)[x]) continue;
+            const int32_t du = walled(a, mask_u, x);
+            if (du >= 0 && du == walled(a, known, x)) continue;
             const uint32_t walls = walls_of(a, mask_u, x, du);
             for (int b = 0; b < k_; ++b)
                 if (walls & (1u << b)) colset_join(phi, k_, a, b);

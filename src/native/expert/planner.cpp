@@ -22,27 +22,49 @@ Planner& Context::planner(const std::vector<int32_t>& global_ids) {
     return ref;
 }
 
-const int32_t* Context::parked_map(int32_t agent, const std::vector<int32_t>& parked) {
-    std::vector<int32_t> key;
-    key.reserve(parked.size() + 1);
-    key.push_back(agent);
-    key.insert(key.end(), parked.begin(), parked.end());
-    auto it = map_index.find(key);
-    if (it != map_index.end()) return it->second;
-    const int64_t vol = pb.grid().volume;
-    std::vector<int64_t> walls;
-    for (int32_t p : parked) walls.push_back(pb.goal(p));
-    std::vector<int32_t> m(static_cast<size_t>(vol));
-    pb.distance_map_avoiding(agent, walls.data(), static_cast<int>(walls.size()), m.data());
-    const int32_t* base = pb.dist(agent);
-    const int32_t* out = base;
-    if (!std::equal(m.begin(), m.end(), base)) {
-        budget.charge(vol * static_cast<int64_t>(sizeof(int32_t)));
-        out = walled_maps.emplace(key, std::move(m)).first->second.data();
+int32_t Context::walled_distance(int32_t agent, const int64_t* walls, int n, int64_t cell) {
+    const Grid& g = pb.grid();
+    if (seen_.empty()) {
+        seen_.assign(static_cast<size_t>(g.volume), 0);
+        wall_.assign(static_cast<size_t>(g.volume), 0);
+        best_.assign(static_cast<size_t>(g.volume), 0);
+        budget.charge(g.volume * 12);
     }
-    budget.charge(static_cast<int64_t>(64 + key.size() * sizeof(int32_t)));
-    map_index.emplace(std::move(key), out);
-    return out;
+    if (++stamp_ == 0) {
+        std::fill(seen_.begin(), seen_.end(), 0);
+        std::fill(wall_.begin(), wall_.end(), 0);
+        stamp_ = 1;
+    }
+    const uint32_t now = stamp_;
+    for (int i = 0; i < n; ++i) wall_[walls[i]] = now;
+    if (wall_[cell] == now) return -1;
+    const int32_t* d = pb.dist(agent);
+    const int64_t goal = pb.goal(agent);
+    // Min-heap on (f, -g) packed in one key; f = g + plain distance (consistent).
+    auto key = [](int64_t f, int64_t gv) { return (f << 32) | (0xFFFFFFFFLL - gv); };
+    auto cmp = [](const std::pair<int64_t, int64_t>& x, const std::pair<int64_t, int64_t>& y) { return x.first > y.first; };
+    heap_.clear();
+    seen_[cell] = now;
+    best_[cell] = 0;
+    heap_.emplace_back(key(d[cell], 0), cell);
+    while (!heap_.empty()) {
+        std::pop_heap(heap_.begin(), heap_.end(), cmp);
+        const auto [k, c] = heap_.back();
+        heap_.pop_back();
+        const int64_t gc = 0xFFFFFFFFLL - (k & 0xFFFFFFFFLL);
+        if (gc != best_[c]) continue;
+        if (c == goal) return static_cast<int32_t>(gc);
+        for (int64_t off : pb.offsets()) {
+            const int64_t t = c + off;
+            if (g.blocked[t] || wall_[t] == now) continue;
+            if (seen_[t] == now && best_[t] <= gc + 1) continue;
+            seen_[t] = now;
+            best_[t] = static_cast<int32_t>(gc + 1);
+            heap_.emplace_back(key(gc + 1 + d[t], gc + 1), t);
+            std::push_heap(heap_.begin(), heap_.end(), cmp);
+        }
+    }
+    return -1;
 }
 
 Planner::Planner(Context& ctx, std::vector<int32_t> agents)
@@ -59,32 +81,43 @@ uint32_t Planner::parked_mask(const Enc* s) const {
     return m;
 }
 
-const int32_t* Planner::hmap(int a, uint32_t mask) {
+int32_t Planner::walled(int a, uint32_t mask, int64_t cell) {
+    const int32_t* d = pb_.dist(agents_[a]);
+    const int32_t base = d[cell];
     mask &= ~(1u << a);
-    if (mask == 0) return ctx_.pb.dist(agents_[a]);
-    const uint32_t key = (mask << 4) | static_cast<uint32_t>(a);
-    const int32_t** slot;
-    if (k_ <= kFlatMaskAgents) {
-        if (hmaps_.empty()) {
-            hmaps_.assign(static_cast<size_t>(1) << (k_ + 4), nullptr);
-            ctx_.budget.charge(static_cast<int64_t>(hmaps_.size() * sizeof(const int32_t*)));
-        }
-        slot = &hmaps_[key];
-    } else {
-        auto it = hmaps_big_.find(key);
-        if (it == hmaps_big_.end()) {
-            it = hmaps_big_.emplace(key, nullptr).first;
-            ctx_.budget.charge(32);
-        }
-        slot = &it->second;
+    if (mask == 0 || base < 0) return base;
+    bool relevant = false;  // can a wall lie on a shortest path from cell? (d_x(w) >= Manhattan)
+    for (int b = 0; b < k_ && !relevant; ++b) {
+        if (!(mask & (1u << b))) continue;
+        const int64_t w = pb_.goal(agents_[b]);
+        relevant = d[w] >= 0 && pb_.manhattan(cell, w) + d[w] <= base;
     }
-    if (*slot == nullptr) {
-        std::vector<int32_t> parked;
-        for (int b = 0; b < k_; ++b)
-            if (mask & (1u << b)) parked.push_back(agents_[b]);
-        *slot = ctx_.parked_map(agents_[a], parked);
+    if (!relevant) return base;
+    const uint64_t key = (static_cast<uint64_t>(cell) << 16) | (static_cast<uint64_t>(mask) << 4) |
+                         static_cast<uint64_t>(a);
+    auto it = walled_cache_.find(key);
+    if (it != walled_cache_.end()) return it->second;
+    int64_t walls[32];
+    int n = 0;
+    for (int b = 0; b < k_; ++b)
+        if (mask & (1u << b)) walls[n++] = pb_.goal(agents_[b]);
+    const int32_t r = ctx_.walled_distance(agents_[a], walls, n, cell);
+    walled_cache_.emplace(key, r);
+    ctx_.budget.charge(48);
+    return r;
+}
+
+Enc Planner::policy(int a, uint32_t mask, Enc e) {
+    if ((mask & ~(1u << a)) == 0 || enc_parked(e)) return pb_.policy(agents_[a], e);
+    const int64_t c = enc_cell(e);
+    if (c == pb_.goal(agents_[a])) return make_enc(c, true);
+    const int32_t here = walled(a, mask, c);
+    if (here <= 0) return e;
+    for (int64_t off : pb_.offsets()) {
+        const int64_t t = c + off;
+        if (!pb_.grid().blocked[t] && walled(a, mask, t) == here - 1) return make_enc(t, false);
     }
-    return *slot;
+    return e;
 }
 
 uint32_t Planner::walls_of(int a, uint32_t mask, int64_t cell, int32_t d) {
@@ -92,7 +125,7 @@ uint32_t Planner::walls_of(int a, uint32_t mask, int64_t cell, int32_t d) {
     for (int b = 0; b < k_; ++b) {
         const uint32_t without = mask & ~(1u << b);
         if (without == mask) continue;
-        const int32_t dw = hmap(a, without)[cell];
+        const int32_t dw = walled(a, without, cell);
         if (d < 0 ? dw < 0 : dw == d) mask = without;
     }
     return mask;

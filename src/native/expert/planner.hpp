@@ -74,10 +74,14 @@ private:
     // from such a state: pruned); the individual policies follow that distance. Admissible and consistent
     // (parking only adds walls). In split expansions, walls that the mover of an agent (its policy or its
     // group's sub-planner) did not know and that raise its distance are a conflict (see expand_split).
-    static constexpr int kMaskAgents = 12, kFlatMaskAgents = 8;
+    // The walled distance equals the plain one unless a wall can lie on a shortest path (Manhattan test);
+    // otherwise it is a point A* search, cached per (cell, mask, agent).
+    static constexpr int kMaskAgents = 12;
     uint32_t parked_mask(const Enc* s) const;
-    const int32_t* hmap(int a, uint32_t mask);  // distance map of local agent a around the walls of mask
-    int32_t hval(int a, uint32_t mask, Enc e) { return enc_parked(e) ? 0 : hmap(a, mask)[enc_cell(e)]; }
+    int32_t hval(int a, uint32_t mask, Enc e) { return enc_parked(e) ? 0 : walled(a, mask, enc_cell(e)); }
+    int32_t walled(int a, uint32_t mask, int64_t cell);
+    // The individual policy of local agent a around the walls of `mask`.
+    Enc policy(int a, uint32_t mask, Enc e);
     // The agents of `mask` (a minimal subset, found greedily) that keep local agent a at distance `d` from
     // its goal at cell `cell` (d < 0: walled off).
     uint32_t walls_of(int a, uint32_t mask, int64_t cell, int32_t d);
@@ -109,9 +113,7 @@ private:
     uint32_t search_ = 0, seq_ = 0;
     int64_t transient_bytes_ = 0;  // open list and intermediates of the current search
     std::vector<std::pair<int32_t, int32_t>> work_;  // back-propagation worklist
-    // (mask << 4 | a) -> distance map, filled lazily: a flat table up to kFlatMaskAgents agents, else a hash
-    std::vector<const int32_t*> hmaps_;
-    std::unordered_map<uint32_t, const int32_t*> hmaps_big_;
+    std::unordered_map<uint64_t, int32_t> walled_cache_;  // (cell << 16 | mask << 4 | a) -> distance
     std::vector<Enc> buf_from_, buf_next_, split_next_, od_from_, od_buf_;  // scratch (no self-recursion)
 };
 
@@ -119,17 +121,19 @@ private:
 struct Context {
     Context(const Problem& problem, Budget& budget_, double inflation);
     Planner& planner(const std::vector<int32_t>& global_ids);
-    // The distance map of global agent `agent` with the goals of the (global) agents `parked` as walls;
-    // the plain map when those walls change nothing.
-    const int32_t* parked_map(int32_t agent, const std::vector<int32_t>& parked);
+    // Distance of global agent `agent` from `cell` to its goal with the cells walls[0..n) blocked too
+    // (-1: unreachable); an A* search guided by the plain distance.
+    int32_t walled_distance(int32_t agent, const int64_t* walls, int n, int64_t cell);
 
     const Problem& pb;
     Budget& budget;
     double w;
     ConflictChecker checker;
     std::map<std::vector<int32_t>, std::unique_ptr<Planner>> planners;
-    std::map<std::vector<int32_t>, std::vector<int32_t>> walled_maps;  // key: agent, then parked agents
-    std::map<std::vector<int32_t>, const int32_t*> map_index;
+    std::vector<uint32_t> seen_, wall_;  // walled_distance scratch: stamps per cell
+    std::vector<int32_t> best_;
+    std::vector<std::pair<int64_t, int64_t>> heap_;
+    uint32_t stamp_ = 0;
 };
 
 }  // namespace primalctl::expert

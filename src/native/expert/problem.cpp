@@ -39,35 +39,11 @@ Problem::Problem(const Grid& g, const std::vector<int64_t>& starts, const std::v
     for (size_t i = 0; i < goals.size(); ++i) ws.distance_map(goals[i], dist_.data() + i * g.volume);
 }
 
-void Problem::distance_map_avoiding(int agent, const int64_t* walls, int n, int32_t* out) const {
-    const int64_t vol = grid_.volume;
-    for (int64_t c = 0; c < vol; ++c) out[c] = -1;
-    for (int i = 0; i < n; ++i) out[walls[i]] = -2;  // a wall: never entered
-    std::vector<int64_t> queue;
-    queue.reserve(256);
-    const int64_t goal = goals_[agent];
-    if (out[goal] == -2) {
-        for (int i = 0; i < n; ++i) out[walls[i]] = -1;
-        return;
-    }
-    out[goal] = 0;
-    queue.push_back(goal);
-    for (size_t head = 0; head < queue.size(); ++head) {
-        const int64_t c = queue[head];
-        for (int64_t off : offsets_) {
-            const int64_t t = c + off;
-            if (grid_.blocked[t] || out[t] != -1) continue;
-            out[t] = out[c] + 1;
-            queue.push_back(t);
-        }
-    }
-    for (int i = 0; i < n; ++i) out[walls[i]] = -1;
-}
-
-Enc Problem::policy(int agent, Enc e, const int32_t* d) const {
+Enc Problem::policy(int agent, Enc e) const {
     if (enc_parked(e)) return e;
     const int64_t c = enc_cell(e);
     if (c == goals_[agent]) return make_enc(c, true);
+    const int32_t* d = dist(agent);
     for (int64_t off : offsets_)
         if (d[c + off] == d[c] - 1) return make_enc(c + off, false);
     return e;  // unreachable goal: cannot happen for validated worlds

@@ -58,16 +58,22 @@ public:
 
     // The agent's distance map (padded volume; -1 where unreachable).
     const int32_t* dist(int agent) const { return dist_.data() + static_cast<size_t>(agent) * grid_.volume; }
-    // The agent's distance map with the cells `walls[0..n)` blocked too, into out[volume].
-    void distance_map_avoiding(int agent, const int64_t* walls, int n, int32_t* out) const;
+    const std::vector<int64_t>& offsets() const { return offsets_; }
+    // A lower bound of the distance between two cells (Manhattan distance of their coordinates).
+    int64_t manhattan(int64_t a, int64_t b) const {
+        int64_t d = 0;
+        for (int x = 0; x < grid_.ndim; ++x) {
+            const int64_t u = grid_.coord(a, x), v = grid_.coord(b, x);
+            d += u > v ? u - v : v - u;
+        }
+        return d;
+    }
     // Admissible cost-to-go of one agent: its distance to goal, 0 once parked.
     int32_t h(int agent, Enc e) const {
         return enc_parked(e) ? 0 : dist_[static_cast<size_t>(agent) * grid_.volume + enc_cell(e)];
     }
     // The individual policy: park on the goal, else the first action (in action order) that gets closer.
-    Enc policy(int agent, Enc e) const { return policy(agent, e, dist(agent)); }
-    // The same along distance map `d` of this agent (a walled one, see Planner::hmap).
-    Enc policy(int agent, Enc e, const int32_t* d) const;
+    Enc policy(int agent, Enc e) const;
     // Every successor of one agent alone: writes up to 2*ndim+2 encodings, returns their number.
     int options(int agent, Enc e, Enc* out) const;
 
