@@ -93,8 +93,8 @@ int32_t Planner::walled(int a, uint32_t mask, int64_t cell) {
         relevant = d[w] >= 0 && pb_.manhattan(cell, w) + d[w] <= base;
     }
     if (!relevant) return base;
-    const uint64_t key = (static_cast<uint64_t>(cell) << 16) | (static_cast<uint64_t>(mask) << 4) |
-                         static_cast<uint64_t>(a);
+    const uint64_t key = (static_cast<uint64_t>(cell) << 29) | (static_cast<uint64_t>(mask) << 5) |
+                         static_cast<uint64_t>(a);  // cell < 2^30, mask < 2^24, a < 32
     auto it = walled_cache_.find(key);
     if (it != walled_cache_.end()) return it->second;
     int64_t walls[32];

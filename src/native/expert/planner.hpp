@@ -76,7 +76,7 @@ private:
     // group's sub-planner) did not know and that raise its distance are a conflict (see expand_split).
     // The walled distance equals the plain one unless a wall can lie on a shortest path (Manhattan test);
     // otherwise it is a point A* search, cached per (cell, mask, agent).
-    static constexpr int kMaskAgents = 12;
+    static constexpr int kMaskAgents = 24;
     uint32_t parked_mask(const Enc* s) const;
     int32_t hval(int a, uint32_t mask, Enc e) { return enc_parked(e) ? 0 : walled(a, mask, enc_cell(e)); }
     int32_t walled(int a, uint32_t mask, int64_t cell);
@@ -113,7 +113,7 @@ private:
     uint32_t search_ = 0, seq_ = 0;
     int64_t transient_bytes_ = 0;  // open list and intermediates of the current search
     std::vector<std::pair<int32_t, int32_t>> work_;  // back-propagation worklist
-    std::unordered_map<uint64_t, int32_t> walled_cache_;  // (cell << 16 | mask << 4 | a) -> distance
+    std::unordered_map<uint64_t, int32_t> walled_cache_;  // (cell << 29 | mask << 5 | a) -> distance
     std::vector<Enc> buf_from_, buf_next_, split_next_, od_from_, od_buf_;  // scratch (no self-recursion)
 };
 
