@@ -22,10 +22,113 @@ Planner& Context::planner(const std::vector<int32_t>& global_ids) {
     return ref;
 }
 
+int32_t Context::walled_distance(int32_t agent, const int64_t* walls, int n, int64_t cell) {
+    const Grid& g = pb.grid();
+    if (seen_.empty()) {
+        seen_.assign(static_cast<size_t>(g.volume), 0);
+        wall_.assign(static_cast<size_t>(g.volume), 0);
+        best_.assign(static_cast<size_t>(g.volume), 0);
+        budget.charge(g.volume * 12);
+    }
+    if (++stamp_ == 0) {
+        std::fill(seen_.begin(), seen_.end(), 0);
+        std::fill(wall_.begin(), wall_.end(), 0);
+        stamp_ = 1;
+    }
+    const uint32_t now = stamp_;
+    for (int i = 0; i < n; ++i) wall_[walls[i]] = now;
+    if (wall_[cell] == now) return -1;
+    const int32_t* d = pb.dist(agent);
+    const int64_t goal = pb.goal(agent);
+    // Min-heap on (f, -g) packed in one key; f = g + plain distance (consistent).
+    auto key = [](int64_t f, int64_t gv) { return (f << 32) | (0xFFFFFFFFLL - gv); };
+    auto cmp = [](const std::pair<int64_t, int64_t>& x, const std::pair<int64_t, int64_t>& y) { return x.first > y.first; };
+    heap_.clear();
+    seen_[cell] = now;
+    best_[cell] = 0;
+    heap_.emplace_back(key(d[cell], 0), cell);
+    while (!heap_.empty()) {
+        std::pop_heap(heap_.begin(), heap_.end(), cmp);
+        const auto [k, c] = heap_.back();
+        heap_.pop_back();
+        const int64_t gc = 0xFFFFFFFFLL - (k & 0xFFFFFFFFLL);
+        if (gc != best_[c]) continue;
+        if (c == goal) return static_cast<int32_t>(gc);
+        for (int64_t off : pb.offsets()) {
+            const int64_t t = c + off;
+            if (g.blocked[t] || wall_[t] == now) continue;
+            if (seen_[t] == now && best_[t] <= gc + 1) continue;
+            seen_[t] = now;
+            best_[t] = static_cast<int32_t>(gc + 1);
+            heap_.emplace_back(key(gc + 1 + d[t], gc + 1), t);
+            std::push_heap(heap_.begin(), heap_.end(), cmp);
+        }
+    }
+    return -1;
+}
+
 Planner::Planner(Context& ctx, std::vector<int32_t> agents)
-    : ctx_(ctx), agents_(std::move(agents)), k_(static_cast<int>(agents_.size())), table_(k_) {
+    : ctx_(ctx), pb_(ctx.pb), agents_(std::move(agents)), k_(static_cast<int>(agents_.size())), table_(k_) {
     buf_from_.resize(k_);
     buf_next_.resize(k_);
+}
+
+uint32_t Planner::parked_mask(const Enc* s) const {
+    if (k_ > kMaskAgents) return 0;
+    uint32_t m = 0;
+    for (int a = 0; a < k_; ++a)
+        if (enc_parked(s[a])) m |= 1u << a;
+    return m;
+}
+
+int32_t Planner::walled(int a, uint32_t mask, int64_t cell) {
+    const int32_t* d = pb_.dist(agents_[a]);
+    const int32_t base = d[cell];
+    mask &= ~(1u << a);
+    if (mask == 0 || base < 0) return base;
+    bool relevant = false;  // can a wall lie on a shortest path from cell? (d_x(w) >= Manhattan)
+    for (int b = 0; b < k_ && !relevant; ++b) {
+        if (!(mask & (1u << b))) continue;
+        const int64_t w = pb_.goal(agents_[b]);
+        relevant = d[w] >= 0 && pb_.manhattan(cell, w) + d[w] <= base;
+    }
+    if (!relevant) return base;
+    const uint64_t key = (static_cast<uint64_t>(cell) << 29) | (static_cast<uint64_t>(mask) << 5) |
+                         static_cast<uint64_t>(a);  // cell < 2^30, mask < 2^24, a < 32
+    auto it = walled_cache_.find(key);
+    if (it != walled_cache_.end()) return it->second;
+    int64_t walls[32];
+    int n = 0;
+    for (int b = 0; b < k_; ++b)
+        if (mask & (1u << b)) walls[n++] = pb_.goal(agents_[b]);
+    const int32_t r = ctx_.walled_distance(agents_[a], walls, n, cell);
+    walled_cache_.emplace(key, r);
+    ctx_.budget.charge(48);
+    return r;
+}
+
+Enc Planner::policy(int a, uint32_t mask, Enc e) {
+    if ((mask & ~(1u << a)) == 0 || enc_parked(e)) return pb_.policy(agents_[a], e);
+    const int64_t c = enc_cell(e);
+    if (c == pb_.goal(agents_[a])) return make_enc(c, true);
+    const int32_t here = walled(a, mask, c);
+    if (here <= 0) return e;
+    for (int64_t off : pb_.offsets()) {
+        const int64_t t = c + off;
+        if (!pb_.grid().blocked[t] && walled(a, mask, t) == here - 1) return make_enc(t, false);
+    }
+    return e;
+}
+
+uint32_t Planner::walls_of(int a, uint32_t mask, int64_t cell, int32_t d) {
+    mask &= ~(1u << a);
+    for (int b = 0; b < k_; ++b) {
+        const uint32_t without = mask & ~(1u << b);
+        if (without == mask) continue;
+        const int32_t dw = walled(a, without, cell);
+        if (d < 0 ? dw < 0 : dw == d) mask = without;
+    }
+    return mask;
 }
 
 int32_t Planner::vertex(const Enc* s) {
@@ -34,8 +137,11 @@ int32_t Planner::vertex(const Enc* s) {
     if (!added) return id;
     Vertex v;
     v.goal = true;
+    const uint32_t mask = parked_mask(s);
     for (int a = 0; a < k_; ++a) {
-        v.h += ctx_.pb.h(agents_[a], s[a]);
+        const int32_t h = hval(a, mask, s[a]);
+        if (h < 0) v.dead = true;  // walled off from its goal by parked agents
+        else v.h += h;
         v.goal = v.goal && enc_parked(s[a]);
     }
     verts_.push_back(std::move(v));

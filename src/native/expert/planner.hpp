@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <queue>
+#include <unordered_map>
 #include <vector>
 
 #include "colset.hpp"
@@ -51,6 +52,7 @@ private:
     };
     struct Inter {  // an operator-decomposition node: agents [0, depth) have moved
         int32_t root, root_g, depth, g, h;
+        uint32_t pmask;  // parked agents of the root (see hval)
     };
     struct Entry {
         double f;
@@ -66,6 +68,23 @@ private:
     };
 
     int32_t vertex(const Enc* s);
+    // Parked agents never move again, so they are walls for the others. In planners of at most
+    // kMaskAgents agents the heuristic of an unparked agent is its distance to goal around the cells of
+    // the planner's parked agents (`mask`, bit i for local agent i), -1 when walled off (no plan exists
+    // from such a state: pruned); the individual policies follow that distance. Admissible and consistent
+    // (parking only adds walls). In split expansions, walls that the mover of an agent (its policy or its
+    // group's sub-planner) did not know and that raise its distance are a conflict (see expand_split).
+    // The walled distance equals the plain one unless a wall can lie on a shortest path (Manhattan test);
+    // otherwise it is a point A* search, cached per (cell, mask, agent).
+    static constexpr int kMaskAgents = 24;
+    uint32_t parked_mask(const Enc* s) const;
+    int32_t hval(int a, uint32_t mask, Enc e) { return enc_parked(e) ? 0 : walled(a, mask, enc_cell(e)); }
+    int32_t walled(int a, uint32_t mask, int64_t cell);
+    // The individual policy of local agent a around the walls of `mask`.
+    Enc policy(int a, uint32_t mask, Enc e);
+    // The agents of `mask` (a minimal subset, found greedily) that keep local agent a at distance `d` from
+    // its goal at cell `cell` (d < 0: walled off).
+    uint32_t walls_of(int a, uint32_t mask, int64_t cell, int32_t d);
     void touch(int32_t v);
     void push(int32_t v);
     void push_inter(const Inter& in, const Enc* partial);
@@ -83,6 +102,7 @@ private:
     void inherit_col(int32_t v, int32_t u);
 
     Context& ctx_;
+    const Problem& pb_;
     std::vector<int32_t> agents_;  // global ids, ascending
     int k_;
     StateTable table_;
@@ -93,6 +113,7 @@ private:
     uint32_t search_ = 0, seq_ = 0;
     int64_t transient_bytes_ = 0;  // open list and intermediates of the current search
     std::vector<std::pair<int32_t, int32_t>> work_;  // back-propagation worklist
+    std::unordered_map<uint64_t, int32_t> walled_cache_;  // (cell << 29 | mask << 5 | a) -> distance
     std::vector<Enc> buf_from_, buf_next_, split_next_, od_from_, od_buf_;  // scratch (no self-recursion)
 };
 
@@ -100,12 +121,19 @@ private:
 struct Context {
     Context(const Problem& problem, Budget& budget_, double inflation);
     Planner& planner(const std::vector<int32_t>& global_ids);
+    // Distance of global agent `agent` from `cell` to its goal with the cells walls[0..n) blocked too
+    // (-1: unreachable); an A* search guided by the plain distance.
+    int32_t walled_distance(int32_t agent, const int64_t* walls, int n, int64_t cell);
 
     const Problem& pb;
     Budget& budget;
     double w;
     ConflictChecker checker;
     std::map<std::vector<int32_t>, std::unique_ptr<Planner>> planners;
+    std::vector<uint32_t> seen_, wall_;  // walled_distance scratch: stamps per cell
+    std::vector<int32_t> best_;
+    std::vector<std::pair<int64_t, int64_t>> heap_;
+    uint32_t stamp_ = 0;
 };
 
 }  // namespace primalctl::expert

@@ -43,7 +43,7 @@ Enc Problem::policy(int agent, Enc e) const {
     if (enc_parked(e)) return e;
     const int64_t c = enc_cell(e);
     if (c == goals_[agent]) return make_enc(c, true);
-    const int32_t* d = dist_.data() + static_cast<size_t>(agent) * grid_.volume;
+    const int32_t* d = dist(agent);
     for (int64_t off : offsets_)
         if (d[c + off] == d[c] - 1) return make_enc(c + off, false);
     return e;  // unreachable goal: cannot happen for validated worlds

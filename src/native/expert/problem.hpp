@@ -56,6 +56,18 @@ public:
     int64_t goal(int agent) const { return goals_[agent]; }
     int64_t memory_bytes() const { return static_cast<int64_t>(dist_.size() * sizeof(int32_t)); }
 
+    // The agent's distance map (padded volume; -1 where unreachable).
+    const int32_t* dist(int agent) const { return dist_.data() + static_cast<size_t>(agent) * grid_.volume; }
+    const std::vector<int64_t>& offsets() const { return offsets_; }
+    // A lower bound of the distance between two cells (Manhattan distance of their coordinates).
+    int64_t manhattan(int64_t a, int64_t b) const {
+        int64_t d = 0;
+        for (int x = 0; x < grid_.ndim; ++x) {
+            const int64_t u = grid_.coord(a, x), v = grid_.coord(b, x);
+            d += u > v ? u - v : v - u;
+        }
+        return d;
+    }
     // Admissible cost-to-go of one agent: its distance to goal, 0 once parked.
     int32_t h(int agent, Enc e) const {
         return enc_parked(e) ? 0 : dist_[static_cast<size_t>(agent) * grid_.volume + enc_cell(e)];
