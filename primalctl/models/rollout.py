@@ -1,10 +1,10 @@
 """Collecting experience: several environments (workers) stepped in lock-step with one batched actor.
 
-Each worker runs episodes of PRIMAL's two kinds: reinforcement learning (actions sampled among valid ones)
-and, with probability ``il_prob``, imitation (the expert's actions replayed in the environment, the
-network still run so that PRIMALc's prediction maps and the recurrent state follow the current policy).
-A rollout stops after ``rollout`` steps or when a worker's episode ends; each worker's slice of it is a
-Segment, the unit of one n-step update.
+Episodes are of PRIMAL's two kinds: reinforcement learning (actions sampled among valid ones), collected
+``rollout`` lock-steps at a time with workers restarting finished episodes at once; and imitation (the
+expert's actions replayed in the environment, the network still run so that PRIMALc's prediction maps
+and the recurrent state follow the current policy), collected as whole episodes. Each worker's slice of
+an episode within a rollout is a Segment, the unit of an n-step update.
 """
 
 from __future__ import annotations
@@ -71,8 +71,8 @@ class Collector:
         return MAPFEnv(world=world, view_size=w.view_size, max_steps=w.max_steps, pred_steps=self.cfg.pred_step,
                        training=True, blocking=True, copy_obs=False)
 
-    def _start(self, slot: Slot) -> None:
-        demo = self.source.demonstration(self.rng) if self.rng.random() < self.cfg.il_prob else None
+    def _start(self, slot: Slot, imitation: bool = False) -> None:
+        demo = self.source.demonstration(self.rng) if imitation else None
         world = demo[0] if demo else self.source.world(self.rng)
         if slot.env is not None:
             self.actor.forget(slot.env)
@@ -84,8 +84,30 @@ class Collector:
         slot.state = self.actor.initial_state(world.num_agents)
         slot.t, slot.reward, slot.running = 0, 0.0, True
 
+    def collect_imitation(self, episodes: int) -> tuple[list[Segment], list[EpisodeStats]]:
+        """Replay ``episodes`` expert demonstrations to their end, ``workers`` at a time, in lock-step."""
+        segs: list[Segment] = []
+        stats: list[EpisodeStats] = []
+        slots = [Slot() for _ in range(min(episodes, self.cfg.workers))]
+        started = 0
+        for slot in slots:
+            self._start(slot, imitation=True)
+            started += 1
+        open_seg = [self._segment(slot, segs) for slot in slots]
+        active = [i for i, s in enumerate(slots) if s.imitation]
+        while active:
+            ended = self._advance(open_seg, stats, [slots[i] for i in active], active)
+            for i in ended:
+                if started < episodes:
+                    self._start(slots[i], imitation=True)
+                    started += 1
+                    if slots[i].imitation:
+                        open_seg[i] = self._segment(slots[i], segs)
+            active = [i for i in active if slots[i].running and slots[i].imitation]
+        return [s for s in segs if len(s) and s.imitation], stats
+
     def collect(self) -> tuple[list[Segment], list[EpisodeStats]]:
-        """``rollout`` lock-steps of every worker; a worker whose episode ends starts the next at once."""
+        """``rollout`` lock-steps of every RL worker; a worker whose episode ends starts the next at once."""
         segs: list[Segment] = []
         open_seg: list[Segment] = []
         for slot in self.slots:
@@ -94,7 +116,7 @@ class Collector:
             open_seg.append(self._segment(slot, segs))
         stats: list[EpisodeStats] = []
         for _ in range(self.cfg.rollout):
-            ended = self._advance(open_seg, stats)
+            ended = self._advance(open_seg, stats, self.slots, list(range(len(self.slots))))
             self._bootstrap([i for i in ended if not open_seg[i].terminal], open_seg)
             for i in ended:
                 self._start(self.slots[i])
@@ -108,19 +130,19 @@ class Collector:
         segs.append(seg)
         return seg
 
-    def _advance(self, segs: list[Segment], stats: list[EpisodeStats]) -> list[int]:
-        """One step of every worker; returns the workers whose episode ended."""
-        slots = self.slots
+    def _advance(self, open_seg: list[Segment], stats: list[EpisodeStats], slots: list[Slot],
+                 index: list[int]) -> list[int]:
+        """One step of ``slots`` (open segments ``open_seg[index[k]]``); returns the indices whose episode ended."""
         state = (torch.cat([s.state[0] for s in slots], 1), torch.cat([s.state[1] for s in slots], 1))
         step = self.actor.step([s.env for s in slots], state, sample=True, valid_only=True)
         bounds = np.cumsum([0] + [s.env.config.num_agents for s in slots])
         h, c = step.out.state
         ended = []
-        for i, slot in enumerate(slots):
-            lo, hi = bounds[i], bounds[i + 1]
+        for k, (i, slot) in enumerate(zip(index, slots, strict=True)):
+            lo, hi = bounds[k], bounds[k + 1]
             actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]
             _, _, term, trunc, info = slot.env.step(actions)
-            seg = segs[i]
+            seg = open_seg[i]
             seg.view.append(step.view[lo:hi])
             seg.goal.append(step.goal[lo:hi])
             seg.valid.append(step.valid[lo:hi])

@@ -143,19 +143,51 @@ class Trainer:
     def lr(self) -> float:
         return self.cfg.lr / math.sqrt(1.0 + self.cfg.lr_adapt_coeff * self.state.counters["episodes"])
 
-    def update(self) -> dict[str, Any]:
-        """One rollout and one gradient step; returns the logged row."""
-        t0 = time.perf_counter()
-        segs, stats = self.collector.collect()
+    def _step(self, segs: list) -> tuple[dict[str, torch.Tensor], float, int]:
         batch = make_batch(segs, self.cfg.gamma, self.device)
-        for group in self.optimizer.param_groups:
-            group["lr"] = self.lr()
+        if batch is None:
+            return {}, 0.0, 0
         losses = compute_losses(self.model, batch, self.cfg)
         self.optimizer.zero_grad(set_to_none=True)
         losses["total"].backward()
         grad_norm = torch.nn.utils.clip_grad_norm_(self.net.parameters(), self.cfg.grad_clip)
         self.optimizer.step()
-        return self._account(stats, batch.samples, losses, float(grad_norm), time.perf_counter() - t0)
+        return losses, float(grad_norm), batch.samples
+
+    def _owed_imitation(self, rl_finished: int) -> int:
+        """Imitation episodes that keep the share of IL episodes at ``il_prob`` (as PRIMAL's coin per episode)."""
+        p = self.cfg.il_prob
+        if p >= 1.0:
+            return self.cfg.workers
+        self._il_debt = getattr(self, "_il_debt", 0.0) + rl_finished * p / (1.0 - p)
+        owed = int(self._il_debt)
+        self._il_debt -= owed
+        return owed
+
+    def update(self) -> dict[str, Any]:
+        """An RL rollout with its gradient step, then the imitation episodes owed with theirs (as PRIMAL's A3C
+        workers, which apply one gradient step per imitation episode, apart from RL); returns the logged row."""
+        t0 = time.perf_counter()
+        for group in self.optimizer.param_groups:
+            group["lr"] = self.lr()
+        losses, grad_norm, samples, stats = {}, 0.0, 0, []
+        if self.cfg.il_prob < 1.0:
+            segs, stats = self.collector.collect()
+            losses, grad_norm, samples = self._step(segs)
+        owed = self._owed_imitation(sum(not s.imitation for s in stats))
+        il_done = False
+        if owed:
+            segs, il_stats = self.collector.collect_imitation(owed)
+            il_done = bool(segs)
+            il_losses, il_norm, il_samples = self._step(segs)
+            stats += il_stats
+            samples += il_samples
+            grad_norm = max(grad_norm, il_norm)
+            for k, v in il_losses.items():
+                losses[k] = losses[k] + v if k in losses and k not in ("valid", "blocking", "total") else v
+        if not il_done:
+            losses.pop("imitation", None)  # logged as missing, not as a perfect 0
+        return self._account(stats, samples, losses, grad_norm, time.perf_counter() - t0)
 
     def _account(self, stats: list[EpisodeStats], samples: int, losses: dict, grad_norm: float,
                  seconds: float) -> dict[str, Any]:
@@ -178,7 +210,9 @@ class Trainer:
                "rl_reward": float(np.mean([s.reward for s in recent])) if recent else float("nan"),
                "success_rate": float(np.mean([s.success for s in recent])) if recent else float("nan"),
                "episode_length": float(np.mean([s.length for s in recent])) if recent else float("nan")}
-        row.update({f"loss_{k}": float(v.detach()) for k, v in losses.items()})
+        row.update({f"loss_{k}": float(v.detach()) if k in losses else float("nan")
+                    for k, v in {**dict.fromkeys(("total", "value", "policy", "entropy", "valid", "blocking",
+                                                  "imitation")), **losses}.items()})
         self.state.last = row
         self.log.write(row)
         return row
