@@ -33,11 +33,11 @@ import numpy as np
 
 ENV_VAR = "PRIMALCTL_OD_MSTAR3"
 HOW_TO = (
-    "expert_vs_reference: no reference given. Pass --reference-path DIR (or set {env}) where DIR is the\n"
+    f"expert_vs_reference: no reference given. Pass --reference-path DIR (or set {ENV_VAR}) where DIR is the\n"
     "od_mstar3 directory of the original PRIMAL repository (https://github.com/gsartoretti/PRIMAL) with its\n"
     "Cython extension cpp_mstar built in place (its own setup.py: `python setup.py build_ext --inplace`,\n"
     "which needs Cython and the Boost headers). Keep that copy outside this repository; never commit it."
-).format(env=ENV_VAR)
+)
 
 
 def _worker(reference_path: str) -> None:

@@ -21,7 +21,7 @@ from primalctl.models.checkpoint import spec_of
 from primalctl.models.config import ModelConfig, TrainConfig
 from primalctl.models.network import build_network, count_parameters
 from primalctl.models.policy import ModelPolicy
-from primalctl.models.trainer import Budget, Trainer, pick_device
+from primalctl.models.trainer import Trainer, pick_device
 
 TRAIN_CASES = [(dim, preset, pred) for dim in (2, 3) for preset in ("small", "paper") for pred in (0, 2)]
 
@@ -40,14 +40,11 @@ def train_case(dim: int, preset: str, pred: int, device: str, updates: int, quic
         "il_prob": 0.0, "world": {"distribution": "uniform", "size": 20 if dim == 2 else 10, "density": 0.1,
                                   "agents": agents}})
     with TemporaryDirectory() as tmp:
-        trainer = Trainer(cfg, Path(tmp), device=device)
+        trainer = Trainer(cfg, Path(tmp), device=device, logs=False)
         trainer.update()  # warm-up
         rates = []
         for _ in range(max(1, updates)):
-            t0 = time.perf_counter()
-            row = trainer.update()
-            rates.append(row["samples_per_s"] if row["samples_per_s"] > 0 else 0.0)
-            del t0
+            rates.append(trainer.update()["samples_per_s"])
     return {"dim": dim, "preset": preset, "pred_step": pred, "workers": workers, "agents": agents,
             "rollout": rollout, "samples_per_s": statistics.median(rates), "repeats": rates}
 
@@ -60,10 +57,10 @@ def run_train_bench(device: str = "cpu", updates: int = 3, quick: bool = False,
 
 
 def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density: float, steps: int,
-              device: torch.device, seed: int = 0) -> dict[str, Any]:
+              device: torch.device, seed: int = 0, bf16: bool = False) -> dict[str, Any]:
     cfg = load_config(TrainConfig, {"dim": dim, "pred_step": pred, "model": {"preset": preset}})
     net = build_network(spec_of(cfg), ModelConfig(preset))
-    policy = ModelPolicy(net, cfg, device)
+    policy = ModelPolicy(net, cfg, device, bf16=bf16)
     world = random_world(np.random.default_rng(seed), dim, size, density, agents)
     env = MAPFEnv(world=world, pred_steps=pred, copy_obs=False, max_steps=10**6)
     obs, info = env.reset(options={"world": world})
@@ -78,7 +75,8 @@ def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density:
         times.append(time.perf_counter() - t0)
         act_times.append(t1 - t0)
     times, act_times = times[1:], act_times[1:]  # the first step warms up
-    return {"dim": dim, "preset": preset, "pred_step": pred, "agents": agents, "world": f"{size}^{dim} d{density}",
+    return {"dim": dim, "preset": preset, "pred_step": pred, "precision": "bf16" if bf16 else "fp32",
+            "agents": agents, "world": f"{size}^{dim} d{density}",
             "parameters": count_parameters(net), "ms_per_step": 1e3 * statistics.median(times),
             "inference_ms": 1e3 * statistics.median(act_times), "steps": steps}
 
@@ -88,8 +86,10 @@ def run_eval_bench(device: str = "cpu", agents: int = 1000, steps: int = 10, qui
     cases = [(2, "small", 0), (2, "small", 2), (2, "paper", 0), (2, "paper", 2), (3, "small", 0), (3, "small", 2)]
     if quick:
         cases = cases[:2]
+    bf16_ok = dev.type == "cuda" or torch.ops.mkldnn._is_mkldnn_bf16_supported()
     rows = []
     for dim, preset, pred in cases:
         size, density = (160, 0.0) if dim == 2 else (32, 0.1)
-        rows.append(eval_case(dim, preset, pred, agents, size, density, steps, dev))
+        for bf16 in (False, True) if bf16_ok else (False,):
+            rows.append(eval_case(dim, preset, pred, agents, size, density, steps, dev, bf16=bf16))
     return {"benchmark": "eval", **_meta(dev), "cases": rows, "budget_ms": {"small_pred0": 50, "small_pred2": 150}}

@@ -32,7 +32,8 @@ def _config(config: Path | None, overrides: dict):
 def _view(row: dict) -> Table:
     t = Table(title="primalctl train", show_header=False, min_width=60)
     fmt = lambda v, spec: "-" if v != v else format(v, spec)  # noqa: E731  (nan -> "-")
-    t.add_row("updates / episodes", f"{row['update']} / {row['episodes']} (RL {row['rl_episodes']}, IL {row['il_episodes']})")
+    t.add_row("updates / episodes",
+              f"{row['update']} / {row['episodes']} (RL {row['rl_episodes']}, IL {row['il_episodes']})")
     t.add_row("agent-steps", f"{row['samples']:,} ({row['samples_per_s']:,.0f}/s)")
     t.add_row("RL reward per agent (last 100)", fmt(row["rl_reward"], ".2f"))
     t.add_row("RL success rate (last 100)", fmt(row["success_rate"], ".0%"))
@@ -50,7 +51,8 @@ def train(
     pred_step: Annotated[int | None, typer.Option(help="PRIMALc prediction steps (0 = plain PRIMAL).")] = None,
     preset: Annotated[str | None, typer.Option(help="Network size: small (CPU-friendly) or paper.")] = None,
     data: Annotated[Path | None, typer.Option(help="Dataset with worlds and expert solutions (solve-expert).")] = None,
-    out: Annotated[Path | None, typer.Option("--out", "-o", help="Run folder (default runs/train-<dim>d-p<N>).")] = None,
+    out: Annotated[Path | None, typer.Option(
+        "--out", "-o", help="Run folder (default runs/train-<dim>d-p<N>).")] = None,
     config: Annotated[Path | None, typer.Option(help="YAML config (see docs/training.md); flags override it.")] = None,
     device: Annotated[str, typer.Option(help="auto, cpu or cuda.")] = "auto",
     workers: Annotated[int | None, typer.Option(help="Environments stepped together per process.")] = None,

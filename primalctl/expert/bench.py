@@ -67,7 +67,7 @@ def run_set(spec: BenchSet, *, seed: int, inflation: float, time_limit: float, c
         statuses.append(sol.status)
         costs.append(sol.sum_of_costs)
         nodes.append(sol.nodes_expanded)
-    solved = [t for t, s in zip(times, statuses) if s == "solved"]
+    solved = [t for t, s in zip(times, statuses, strict=False) if s == "solved"]
     return {
         "set": spec.name,
         "dim": spec.dim,

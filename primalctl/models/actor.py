@@ -31,8 +31,9 @@ class Step:
 
 class TeamActor:
     def __init__(self, net: PrimalNet, pred_step: int, prediction: str = "boltzmann",
-                 device: torch.device | str = "cpu", seed: int = 0) -> None:
+                 device: torch.device | str = "cpu", seed: int = 0, bf16: bool = False) -> None:
         self.net = net
+        self.bf16 = bf16  # run acting forward passes under bfloat16 autocast (inference only)
         self.pred_step = pred_step
         self.greedy_prediction = prediction == "greedy"
         self.device = torch.device(device)
@@ -49,6 +50,9 @@ class TeamActor:
     def forget(self, env: MAPFEnv) -> None:
         self._mirrors.pop(id(env.observer), None)
 
+    def _autocast(self):
+        return torch.autocast(self.device.type, dtype=torch.bfloat16, enabled=self.bf16)
+
     def initial_state(self, agents: int) -> State:
         return self.net.initial_state(agents, self.device)
 
@@ -57,8 +61,9 @@ class TeamActor:
         """Run the prediction phase (if any) and return the full observations and valid masks."""
         if self.pred_step:
             mirrors = [self._mirror(env) for env in envs]
-            future = predict_cells(self.net, envs, mirrors, state, self.pred_step, self.greedy_prediction,
-                                   self.generator, self.device)
+            with self._autocast():
+                future = predict_cells(self.net, envs, mirrors, state, self.pred_step, self.greedy_prediction,
+                                       self.generator, self.device)
             for env, cells in zip(envs, future, strict=True):
                 env.set_prediction_cells(cells)
         view = np.concatenate([env.observer.view for env in envs])
@@ -71,8 +76,9 @@ class TeamActor:
         """Observe and choose actions: sampled or greedy, among valid actions or over all of them."""
         view, goal, valid = self.observe(envs, state)
         v, g = to_tensors([view], [goal], self.device)
-        out = self.net(v, g, state)
-        logits = out.logits
+        with self._autocast():
+            out = self.net(v, g, state)
+        logits = out.logits.float()
         mask = torch.from_numpy(valid).to(self.device) if valid_only else torch.ones_like(logits, dtype=torch.bool)
         if sample:
             actions = select_actions(logits, mask, greedy=False, generator=self.generator)

@@ -30,13 +30,13 @@ def shipped_model_path(dim: int, pred_step: int) -> Path:
 
 class ModelPolicy:
     def __init__(self, net: PrimalNet, cfg: TrainConfig, device: torch.device, sample: bool = False,
-                 source: str = "", seed: int = 0) -> None:
+                 source: str = "", seed: int = 0, bf16: bool = False) -> None:
         self.net = net.to(device).eval()
         self.cfg = cfg
         self.spec: ObservationSpec = net.spec
         self.sample = sample
         self.source = source
-        self.actor = TeamActor(self.net, cfg.pred_step, cfg.prediction, device, seed=seed)
+        self.actor = TeamActor(self.net, cfg.pred_step, cfg.prediction, device, seed=seed, bf16=bf16)
         self.state = None
         self.name = ("PRIMALc" if cfg.pred_step else "PRIMAL") + f" ({Path(source).name or 'model'})"
 

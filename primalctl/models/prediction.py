@@ -89,7 +89,7 @@ def predict_cells(net: PrimalNet, envs: list[MAPFEnv], mirrors: list[MirrorObser
         valid = torch.from_numpy(np.concatenate([o[2] for o in observed])).to(device).bool()
         res = net(view, goal, h)
         h = res.state
-        actions = select_actions(res.logits, valid, greedy, generator).cpu().numpy()
+        actions = select_actions(res.logits.float(), valid, greedy, generator).cpu().numpy()
         for e, env in enumerate(envs):
             cells[e] = cells[e] + action_offsets(env)[actions[sizes[e]:sizes[e + 1]]]
             out[e][:, k] = cells[e]

@@ -82,7 +82,8 @@ def _distributed() -> tuple[int, int]:
 
 
 class Trainer:
-    def __init__(self, cfg: TrainConfig, run_dir: Path, device: str = "auto", resume: bool = False) -> None:
+    def __init__(self, cfg: TrainConfig, run_dir: Path, device: str = "auto", resume: bool = False,
+                 logs: bool = True) -> None:
         self.run_dir = Path(run_dir)
         self.device = pick_device(device)
         self.rank, self.world_size = _distributed()
@@ -115,7 +116,7 @@ class Trainer:
         if self.is_main:
             self.run_dir.mkdir(parents=True, exist_ok=True)
             (self.run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(self.cfg), sort_keys=False))
-        self.log = MetricsLog(self.run_dir, enabled=self.is_main)
+        self.log = MetricsLog(self.run_dir, enabled=self.is_main and logs)
 
     def _optimizer(self) -> torch.optim.Optimizer:
         cls = torch.optim.NAdam if self.cfg.optimizer == "nadam" else torch.optim.Adam

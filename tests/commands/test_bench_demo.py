@@ -36,3 +36,19 @@ def test_demo_runs_end_to_end(tmp_path):
     demo = tmp_path / "demo"
     assert (demo / "worlds-2d.h5").exists() and (demo / "worlds-3d.h5").exists()
     assert (demo / "airsim-3d" / "settings.json").exists()
+
+
+def test_train_bench_measures_samples_per_second():
+    from primalctl.bench.model_bench import run_train_bench
+
+    result = run_train_bench(device="cpu", updates=1, quick=True, cases=[(2, "small", 0), (3, "small", 2)])
+    assert [c["dim"] for c in result["cases"]] == [2, 3]
+    assert all(c["samples_per_s"] > 0 for c in result["cases"])
+
+
+def test_eval_bench_json():
+    res = runner.invoke(app, ["bench", "eval", "--agents", "20", "--steps", "2", "--quick", "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.output)
+    assert data["benchmark"] == "eval" and data["cases"][0]["agents"] == 20
+    assert all(c["ms_per_step"] > 0 for c in data["cases"])
