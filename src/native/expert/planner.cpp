@@ -87,9 +87,8 @@ int32_t Planner::walled(int a, uint32_t mask, int64_t cell) {
     mask &= ~(1u << a);
     if (mask == 0 || base < 0) return base;
     bool relevant = false;  // can a wall lie on a shortest path from cell? (d_x(w) >= Manhattan)
-    for (int b = 0; b < k_ && !relevant; ++b) {
-        if (!(mask & (1u << b))) continue;
-        const int64_t w = pb_.goal(agents_[b]);
+    for (uint32_t m = mask; m != 0 && !relevant; m &= m - 1) {
+        const int64_t w = pb_.goal(agents_[__builtin_ctz(m)]);
         relevant = d[w] >= 0 && pb_.manhattan(cell, w) + d[w] <= base;
     }
     if (!relevant) return base;
@@ -99,8 +98,7 @@ int32_t Planner::walled(int a, uint32_t mask, int64_t cell) {
     if (it != walled_cache_.end()) return it->second;
     int64_t walls[32];
     int n = 0;
-    for (int b = 0; b < k_; ++b)
-        if (mask & (1u << b)) walls[n++] = pb_.goal(agents_[b]);
+    for (uint32_t m = mask; m != 0; m &= m - 1) walls[n++] = pb_.goal(agents_[__builtin_ctz(m)]);
     const int32_t r = ctx_.walled_distance(agents_[a], walls, n, cell);
     walled_cache_.emplace(key, r);
     ctx_.budget.charge(48);

@@ -34,6 +34,9 @@ bool Budget::charge(int64_t bytes) {
 Problem::Problem(const Grid& g, const std::vector<int64_t>& starts, const std::vector<int64_t>& goals)
     : grid_(g), starts_(starts), goals_(goals) {
     for (int64_t a = 1; a < g.n_actions(); ++a) offsets_.push_back(g.action_offset(a));
+    coords_.assign(static_cast<size_t>(g.volume) * 3, 0);
+    for (int64_t c = 0; c < g.volume; ++c)
+        for (int x = 0; x < g.ndim; ++x) coords_[c * 3 + x] = static_cast<int32_t>(g.coord(c, x));
     dist_.resize(goals.size() * static_cast<size_t>(g.volume));
     BfsWorkspace ws(g);
     for (size_t i = 0; i < goals.size(); ++i) ws.distance_map(goals[i], dist_.data() + i * g.volume);

@@ -54,19 +54,18 @@ public:
     const Grid& grid() const { return grid_; }
     Enc start(int agent) const { return make_enc(starts_[agent], false); }
     int64_t goal(int agent) const { return goals_[agent]; }
-    int64_t memory_bytes() const { return static_cast<int64_t>(dist_.size() * sizeof(int32_t)); }
+    int64_t memory_bytes() const { return static_cast<int64_t>((dist_.size() + coords_.size()) * sizeof(int32_t)); }
 
     // The agent's distance map (padded volume; -1 where unreachable).
     const int32_t* dist(int agent) const { return dist_.data() + static_cast<size_t>(agent) * grid_.volume; }
     const std::vector<int64_t>& offsets() const { return offsets_; }
     // A lower bound of the distance between two cells (Manhattan distance of their coordinates).
+    // Coordinates come from a per-cell table (no divisions in the hot loops of the walled heuristic).
     int64_t manhattan(int64_t a, int64_t b) const {
-        int64_t d = 0;
-        for (int x = 0; x < grid_.ndim; ++x) {
-            const int64_t u = grid_.coord(a, x), v = grid_.coord(b, x);
-            d += u > v ? u - v : v - u;
-        }
-        return d;
+        const int32_t* u = coords_.data() + a * 3;
+        const int32_t* v = coords_.data() + b * 3;
+        const int32_t d0 = u[0] - v[0], d1 = u[1] - v[1], d2 = u[2] - v[2];
+        return (d0 < 0 ? -d0 : d0) + (d1 < 0 ? -d1 : d1) + (d2 < 0 ? -d2 : d2);
     }
     // Admissible cost-to-go of one agent: its distance to goal, 0 once parked.
     int32_t h(int agent, Enc e) const {
@@ -82,6 +81,7 @@ private:
     std::vector<int64_t> starts_, goals_;
     std::vector<int64_t> offsets_;  // the moving actions' cell offsets, in action order
     std::vector<int32_t> dist_;     // num_agents x volume
+    std::vector<int32_t> coords_;   // volume x 3 padded coordinates (unused axes 0)
 };
 
 }  // namespace primalctl::expert

@@ -30,7 +30,7 @@ SolveResult solve(const Grid& g, const std::vector<int64_t>& starts, const std::
     SolveResult r;
     Budget budget(time_limit, memory_limit);
     const int n = static_cast<int>(starts.size());
-    if (!budget.charge(static_cast<int64_t>(n) * g.volume * static_cast<int64_t>(sizeof(int32_t)))) {
+    if (!budget.charge(static_cast<int64_t>(n + 3) * g.volume * static_cast<int64_t>(sizeof(int32_t)))) {
         r.status = budget.failure();
         r.memory = budget.memory_used();
         return r;
