@@ -31,8 +31,27 @@ bool colset_subset(const ColSet& src, const ColSet& dst) {
 
 bool colset_merge(ColSet& dst, const ColSet& src, int k) {
     if (colset_subset(src, dst)) return false;
-    for (size_t a = 0; a < src.size(); ++a)
-        if (src[a] >= 0) colset_join(dst, k, static_cast<int32_t>(a), src[a]);
+    if (dst.empty()) dst.assign(static_cast<size_t>(k), -1);
+    // Union-find over the labels (each the smallest member of its group; the smaller root wins), then
+    // one relabelling pass: O(k) instead of one O(k) join per agent of src. Same result as those joins.
+    thread_local std::vector<int32_t> parent;
+    parent.resize(static_cast<size_t>(k));
+    for (int a = 0; a < k; ++a) parent[a] = a;
+    auto find = [&](int32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    for (int a = 0; a < k; ++a) {
+        if (src[a] < 0) continue;
+        const int32_t la = find(dst[a] >= 0 ? dst[a] : a);
+        const int32_t lb = find(dst[src[a]] >= 0 ? dst[src[a]] : src[a]);
+        if (la < lb) parent[lb] = la;
+        else parent[la] = lb;
+    }
+    for (int a = 0; a < k; ++a) {
+        if (dst[a] >= 0) dst[a] = find(dst[a]);
+        else if (src[a] >= 0) dst[a] = find(a);
+    }
     return true;
 }
 
@@ -41,6 +60,29 @@ bool colset_full(const ColSet& c, int k) {
     for (int32_t l : c)
         if (l != 0) return false;
     return true;
+}
+
+void colset_groups(const ColSet& c, std::vector<int32_t>& members, std::vector<int32_t>& bounds) {
+    const size_t k = c.size();
+    members.clear();
+    bounds.clear();
+    if (k == 0) return;
+    thread_local std::vector<int32_t> slot;  // label -> start of its group in members, then fill cursor
+    slot.assign(k, 0);
+    for (size_t a = 0; a < k; ++a)
+        if (c[a] >= 0) ++slot[c[a]];
+    int32_t total = 0;
+    for (size_t l = 0; l < k; ++l) {  // labels ascend with their groups' smallest members
+        if (slot[l] == 0) continue;
+        bounds.push_back(total);
+        const int32_t n = slot[l];
+        slot[l] = total;
+        total += n;
+    }
+    bounds.push_back(total);
+    members.resize(static_cast<size_t>(total));
+    for (size_t a = 0; a < k; ++a)
+        if (c[a] >= 0) members[slot[c[a]]++] = static_cast<int32_t>(a);
 }
 
 std::vector<std::vector<int32_t>> colset_groups(const ColSet& c) {

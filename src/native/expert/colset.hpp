@@ -28,4 +28,8 @@ bool colset_full(const ColSet& c, int k);
 // The groups of `c` as lists of local indices, ordered by their smallest member.
 std::vector<std::vector<int32_t>> colset_groups(const ColSet& c);
 
+// The same groups flattened: group g is members[bounds[g] .. bounds[g+1]) (ascending); no allocation once
+// the buffers have grown.
+void colset_groups(const ColSet& c, std::vector<int32_t>& members, std::vector<int32_t>& bounds);
+
 }  // namespace primalctl::expert

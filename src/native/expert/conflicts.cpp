@@ -42,7 +42,7 @@ bool ConflictChecker::check(int k, const Enc* from, const Enc* to, ColSet& out) 
         if (enc_cell(to[b]) == f) colset_join(out, k, a, b);  // swap
     }
     walk_.assign(static_cast<size_t>(k), 0);  // 0 new, 1 on the current walk, 2 done
-    std::vector<int32_t> path;
+    std::vector<int32_t>& path = path_;
     for (int s = 0; s < k; ++s) {
         if (walk_[s] || next_[s] < 0) continue;
         path.clear();

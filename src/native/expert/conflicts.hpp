@@ -26,7 +26,7 @@ public:
 private:
     std::vector<uint32_t> stamp_;
     std::vector<int32_t> at_, into_;  // cell -> agent standing there / first agent ending there
-    std::vector<int32_t> next_;
+    std::vector<int32_t> next_, path_;
     std::vector<uint8_t> walk_;
     uint32_t now_ = 0;
 };

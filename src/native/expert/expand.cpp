@@ -21,27 +21,32 @@ Status Planner::expand_split(int32_t v) {
     std::vector<Enc>& next = split_next_;
     from.assign(table_.state(v), table_.state(v) + k_);
     next = from;
-    const ColSet col = verts_[v].col;
-    const Problem& pb = ctx_.pb;
+    ColSet& col = split_col_;  // a copy: add_conflict below grows verts_[v].col
+    col = verts_[v].col;
     const uint32_t mask_v = parked_mask(from.data());
     for (int a = 0; a < k_; ++a)
         if (col.empty() || col[a] < 0) next[a] = policy(a, mask_v, from[a]);
-    std::vector<int32_t> ids;
-    std::vector<Enc> sub_in, sub_out;
-    for (const auto& group : colset_groups(col)) {
+    std::vector<int32_t>& ids = split_ids_;
+    std::vector<Enc>& sub_in = split_in_;
+    std::vector<Enc>& sub_out = split_out_;
+    colset_groups(col, split_members_, split_bounds_);
+    for (size_t g = 0; g + 1 < split_bounds_.size(); ++g) {
+        const int32_t* group = split_members_.data() + split_bounds_[g];
+        const size_t n = static_cast<size_t>(split_bounds_[g + 1] - split_bounds_[g]);
         ids.clear();
         sub_in.clear();
-        for (int32_t a : group) {
-            ids.push_back(agents_[a]);
-            sub_in.push_back(from[a]);
+        for (size_t i = 0; i < n; ++i) {
+            ids.push_back(agents_[group[i]]);
+            sub_in.push_back(from[group[i]]);
         }
-        sub_out.resize(group.size());
+        sub_out.resize(n);
         const Status st = ctx_.planner(ids).step(sub_in.data(), sub_out.data());
         if (st == Status::no_solution) return Status::ok;  // a dead end: no successor
         if (st != Status::ok) return st;
-        for (size_t i = 0; i < group.size(); ++i) next[group[i]] = sub_out[i];
+        for (size_t i = 0; i < n; ++i) next[group[i]] = sub_out[i];
     }
-    ColSet phi;
+    ColSet& phi = split_phi_;
+    phi.clear();
     if (ctx_.checker.check(k_, from.data(), next.data(), phi)) {
         add_conflict(v, phi);
         return ctx_.budget.failure();

@@ -278,8 +278,8 @@ void Planner::add_conflict(int32_t v, const ColSet& phi) {
 
 void Planner::backprop(int32_t to, int32_t from) {
     if (colset_subset(verts_[from].col, verts_[to].col)) return;
-    const ColSet src = verts_[from].col;
-    add_conflict(to, src);
+    backprop_src_ = verts_[from].col;  // a copy: add_conflict may grow verts_[from].col too
+    add_conflict(to, backprop_src_);
 }
 
 }  // namespace primalctl::expert

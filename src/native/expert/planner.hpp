@@ -115,6 +115,9 @@ private:
     std::vector<std::pair<int32_t, int32_t>> work_;  // back-propagation worklist
     std::unordered_map<uint64_t, int32_t> walled_cache_;  // (cell << 29 | mask << 5 | a) -> distance
     std::vector<Enc> buf_from_, buf_next_, split_next_, od_from_, od_buf_;  // scratch (no self-recursion)
+    std::vector<Enc> split_in_, split_out_;
+    std::vector<int32_t> split_ids_, split_members_, split_bounds_;
+    ColSet split_col_, split_phi_, backprop_src_;
 };
 
 // Everything one solve shares: the problem, the budget, the inflation and the cache of sub-planners.
