@@ -12,13 +12,24 @@ constexpr int64_t kEntryBytes = sizeof(std::pair<double, int64_t>) + 16;
 Context::Context(const Problem& problem, Budget& budget_, double inflation)
     : pb(problem), budget(budget_), w(inflation), checker(problem.grid().volume) {}
 
+size_t Context::IdsHash::operator()(const std::vector<int32_t>& ids) const {
+    uint64_t h = 0x9E3779B97F4A7C15ULL ^ ids.size();
+    for (int32_t x : ids) {
+        h ^= static_cast<uint32_t>(x);
+        h *= 0xFF51AFD7ED558CCDULL;
+        h ^= h >> 32;
+    }
+    return static_cast<size_t>(h);
+}
+
 Planner& Context::planner(const std::vector<int32_t>& global_ids) {
-    auto it = planners.find(global_ids);
-    if (it != planners.end()) return *it->second;
-    budget.charge(static_cast<int64_t>(sizeof(Planner) + 64 + global_ids.size() * 4));
+    auto it = index.find(global_ids);
+    if (it != index.end()) return *it->second;
+    budget.charge(static_cast<int64_t>(sizeof(Planner) + 128 + global_ids.size() * 8));
     auto made = std::make_unique<Planner>(*this, global_ids);
     Planner& ref = *made;
     planners.emplace(global_ids, std::move(made));
+    index.emplace(global_ids, &ref);
     return ref;
 }
 
@@ -111,9 +122,13 @@ Enc Planner::policy(int a, uint32_t mask, Enc e) {
     if (c == pb_.goal(agents_[a])) return make_enc(c, true);
     const int32_t here = walled(a, mask, c);
     if (here <= 0) return e;
+    const int32_t* d = pb_.dist(agents_[a]);
     for (int64_t off : pb_.offsets()) {
         const int64_t t = c + off;
-        if (!pb_.grid().blocked[t] && walled(a, mask, t) == here - 1) return make_enc(t, false);
+        // Walls only raise distances (or wall off: -1), so only a cell with a plain distance of at most
+        // here - 1 can have a walled distance of exactly here - 1.
+        if (pb_.grid().blocked[t] || d[t] < 0 || d[t] > here - 1) continue;
+        if (walled(a, mask, t) == here - 1) return make_enc(t, false);
     }
     return e;
 }

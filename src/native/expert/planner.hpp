@@ -132,7 +132,11 @@ struct Context {
     Budget& budget;
     double w;
     ConflictChecker checker;
-    std::map<std::vector<int32_t>, std::unique_ptr<Planner>> planners;
+    std::map<std::vector<int32_t>, std::unique_ptr<Planner>> planners;  // owns them (ordered)
+    struct IdsHash {
+        size_t operator()(const std::vector<int32_t>& ids) const;
+    };
+    std::unordered_map<std::vector<int32_t>, Planner*, IdsHash> index;  // fast lookup of the same planners
     std::vector<uint32_t> seen_, wall_;  // walled_distance scratch: stamps per cell
     std::vector<int32_t> best_;
     std::vector<std::pair<int64_t, int64_t>> heap_;
