@@ -30,10 +30,22 @@ bool colset_subset(const ColSet& src, const ColSet& dst) {
 }
 
 bool colset_merge(ColSet& dst, const ColSet& src, int k) {
-    if (colset_subset(src, dst)) return false;
-    if (dst.empty()) dst.assign(static_cast<size_t>(k), -1);
-    // Union-find over the labels (each the smallest member of its group; the smaller root wins), then
-    // one relabelling pass: O(k) instead of one O(k) join per agent of src. Same result as those joins.
+    if (src.empty()) return false;
+    if (dst.empty()) {  // the union is src itself (its labels are already canonical)
+        for (int32_t l : src)
+            if (l >= 0) {
+                dst = src;
+                return true;
+            }
+        return false;
+    }
+    // The subset test: agents before the first that breaks it add nothing to the union below.
+    int a0 = 0;
+    while (a0 < k && (src[a0] < 0 || (dst[a0] >= 0 && dst[a0] == dst[src[a0]]))) ++a0;
+    if (a0 == k) return false;
+    // Union-find over the labels (each the smallest member of its group). Linking the larger root below
+    // the smaller keeps parent[x] <= x, so one forward pass compresses every path; then one relabelling
+    // pass. O(k) in all, and the same result as joining the agents of src one by one.
     thread_local std::vector<int32_t> parent;
     parent.resize(static_cast<size_t>(k));
     for (int a = 0; a < k; ++a) parent[a] = a;
@@ -41,16 +53,17 @@ bool colset_merge(ColSet& dst, const ColSet& src, int k) {
         while (parent[x] != x) x = parent[x] = parent[parent[x]];
         return x;
     };
-    for (int a = 0; a < k; ++a) {
+    for (int a = a0; a < k; ++a) {
         if (src[a] < 0) continue;
         const int32_t la = find(dst[a] >= 0 ? dst[a] : a);
         const int32_t lb = find(dst[src[a]] >= 0 ? dst[src[a]] : src[a]);
         if (la < lb) parent[lb] = la;
         else parent[la] = lb;
     }
+    for (int x = 0; x < k; ++x) parent[x] = parent[parent[x]];
     for (int a = 0; a < k; ++a) {
-        if (dst[a] >= 0) dst[a] = find(dst[a]);
-        else if (src[a] >= 0) dst[a] = find(a);
+        if (dst[a] >= 0) dst[a] = parent[dst[a]];
+        else if (src[a] >= 0) dst[a] = parent[a];
     }
     return true;
 }
