@@ -12,13 +12,24 @@ constexpr int64_t kEntryBytes = sizeof(std::pair<double, int64_t>) + 16;
 Context::Context(const Problem& problem, Budget& budget_, double inflation)
     : pb(problem), budget(budget_), w(inflation), checker(problem.grid().volume) {}
 
+size_t Context::IdsHash::operator()(const std::vector<int32_t>& ids) const {
+    uint64_t h = 0x9E3779B97F4A7C15ULL ^ ids.size();
+    for (int32_t x : ids) {
+        h ^= static_cast<uint32_t>(x);
+        h *= 0xFF51AFD7ED558CCDULL;
+        h ^= h >> 32;
+    }
+    return static_cast<size_t>(h);
+}
+
 Planner& Context::planner(const std::vector<int32_t>& global_ids) {
-    auto it = planners.find(global_ids);
-    if (it != planners.end()) return *it->second;
-    budget.charge(static_cast<int64_t>(sizeof(Planner) + 64 + global_ids.size() * 4));
+    auto it = index.find(global_ids);
+    if (it != index.end()) return *it->second;
+    budget.charge(static_cast<int64_t>(sizeof(Planner) + 128 + global_ids.size() * 8));
     auto made = std::make_unique<Planner>(*this, global_ids);
     Planner& ref = *made;
     planners.emplace(global_ids, std::move(made));
+    index.emplace(global_ids, &ref);
     return ref;
 }
 
@@ -87,9 +98,8 @@ int32_t Planner::walled(int a, uint32_t mask, int64_t cell) {
     mask &= ~(1u << a);
     if (mask == 0 || base < 0) return base;
     bool relevant = false;  // can a wall lie on a shortest path from cell? (d_x(w) >= Manhattan)
-    for (int b = 0; b < k_ && !relevant; ++b) {
-        if (!(mask & (1u << b))) continue;
-        const int64_t w = pb_.goal(agents_[b]);
+    for (uint32_t m = mask; m != 0 && !relevant; m &= m - 1) {
+        const int64_t w = pb_.goal(agents_[__builtin_ctz(m)]);
         relevant = d[w] >= 0 && pb_.manhattan(cell, w) + d[w] <= base;
     }
     if (!relevant) return base;
@@ -99,8 +109,7 @@ int32_t Planner::walled(int a, uint32_t mask, int64_t cell) {
     if (it != walled_cache_.end()) return it->second;
     int64_t walls[32];
     int n = 0;
-    for (int b = 0; b < k_; ++b)
-        if (mask & (1u << b)) walls[n++] = pb_.goal(agents_[b]);
+    for (uint32_t m = mask; m != 0; m &= m - 1) walls[n++] = pb_.goal(agents_[__builtin_ctz(m)]);
     const int32_t r = ctx_.walled_distance(agents_[a], walls, n, cell);
     walled_cache_.emplace(key, r);
     ctx_.budget.charge(48);
@@ -113,9 +122,13 @@ Enc Planner::policy(int a, uint32_t mask, Enc e) {
     if (c == pb_.goal(agents_[a])) return make_enc(c, true);
     const int32_t here = walled(a, mask, c);
     if (here <= 0) return e;
+    const int32_t* d = pb_.dist(agents_[a]);
     for (int64_t off : pb_.offsets()) {
         const int64_t t = c + off;
-        if (!pb_.grid().blocked[t] && walled(a, mask, t) == here - 1) return make_enc(t, false);
+        // Walls only raise distances (or wall off: -1), so only a cell with a plain distance of at most
+        // here - 1 can have a walled distance of exactly here - 1.
+        if (pb_.grid().blocked[t] || d[t] < 0 || d[t] > here - 1) continue;
+        if (walled(a, mask, t) == here - 1) return make_enc(t, false);
     }
     return e;
 }
@@ -280,8 +293,8 @@ void Planner::add_conflict(int32_t v, const ColSet& phi) {
 
 void Planner::backprop(int32_t to, int32_t from) {
     if (colset_subset(verts_[from].col, verts_[to].col)) return;
-    const ColSet src = verts_[from].col;
-    add_conflict(to, src);
+    backprop_src_ = verts_[from].col;  // a copy: add_conflict may grow verts_[from].col too
+    add_conflict(to, backprop_src_);
 }
 
 }  // namespace primalctl::expert
