@@ -4,8 +4,8 @@
 
 ``primalctl.expert.solve`` releases the GIL during the search, so a ``ThreadPoolExecutor`` runs solves in
 parallel. Worlds come from ``random_world`` with a seeded generator (goals in the start's region). Prints one
-JSON object: per worker count the wall time and process CPU time of the whole batch, the solved count and the speed-up over the
-first worker count. On a shared machine, other load lowers the speed-up; check ``os.cpu_count()``.
+JSON object: per worker count the wall time and process CPU time of the whole batch, the solved count and
+the speed-up over the first worker count. On a shared machine, other load lowers the speed-up; check ``os.cpu_count()``.
 """
 
 from __future__ import annotations

@@ -55,6 +55,9 @@ class PrimalNet(nn.Module):
         hidden, lstm = self.cfg.size("hidden"), self.cfg.size("lstm")
         self.encoder = Encoder(spec, self.cfg)
         self.goal = nn.Sequential(nn.Linear(spec.goal_size, self.cfg.size("goal_features")), nn.ReLU())
+        scale = torch.ones(spec.goal_size)
+        scale[-1] = 1.0 / spec.view_size
+        self.register_buffer("goal_scale", scale, persistent=False)
         joint = self.cfg.size("features") + self.cfg.size("goal_features")
         self.fc_in = nn.Linear(joint, hidden)
         self.fc1 = nn.Linear(hidden, hidden)
@@ -69,7 +72,11 @@ class PrimalNet(nn.Module):
         return torch.zeros(1, batch, size, device=device), torch.zeros(1, batch, size, device=device)
 
     def features(self, view: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
-        """Per-sample features before the LSTM: view (B, C, V..) float, goal (B, D+1)."""
+        """Per-sample features before the LSTM: view (B, C, V..) float, goal (B, D+1).
+
+        The goal distance enters in units of the view side, so that it is on the scale of the other inputs.
+        """
+        goal = goal * self.goal_scale
         x = torch.cat([self.encoder(view), self.goal(goal)], dim=1)
         x = torch.relu(self.fc_in(x))
         return torch.relu(self.fc2(torch.relu(self.fc1(x))) + x)
