@@ -1,8 +1,9 @@
 """The end-to-end demonstration behind ``primalctl demo`` (and the README's first command).
 
 It generates a 2D and a 3D dataset (gen-maps), solves every world with the ODrM* expert (solve-expert),
-runs one episode per world with the greedy shortest-path baseline for comparison, and exports the first
-solved 3D world to AirSim files (export-airsim); each later stage of the toolkit joins it as it lands.
+trains a small PRIMAL network on the 2D dataset for a few seconds (train: far too short to learn much; it
+shows the pipeline, not a result), evaluates it and the greedy shortest-path baseline on every world
+(eval), and exports the first solved 3D world to AirSim files (export-airsim).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ class DemoConfig:
     agents: int = 8
     max_steps: int = 128
     expert_time_limit: float = 5.0
+    train_seconds: float = 20.0
 
 
 @dataclass
@@ -45,6 +47,8 @@ class DemoRow:
     expert_status: str = ""
     expert_cost: int = -1
     expert_time: float = 0.0
+    model_success: bool | None = None  # the demo-trained network (2D worlds only)
+    model_on_goal: float | None = None
 
 
 @dataclass
@@ -53,6 +57,7 @@ class DemoSummary:
     datasets: list[Path] = field(default_factory=list)
     rows: list[DemoRow] = field(default_factory=list)
     airsim_dir: Path | None = None
+    run_dir: Path | None = None
 
 
 def _episodes(name: str, path: Path, cfg: DemoConfig) -> list[DemoRow]:
@@ -80,6 +85,34 @@ def _export_first_solved(path: Path, out: Path) -> Path | None:
     return None
 
 
+def _train_and_evaluate(out_dir: Path, cfg: DemoConfig, summary: DemoSummary, log: Callable[[str], None]) -> Path:
+    import shutil
+
+    from primalctl.config import load_config
+    from primalctl.evaluation.runner import run_episode as eval_episode
+    from primalctl.models.config import TrainConfig
+    from primalctl.models.policy import ModelPolicy
+    from primalctl.models.trainer import Budget, Trainer
+
+    run_dir = out_dir / "train-2d"
+    shutil.rmtree(run_dir, ignore_errors=True)
+    train_cfg = load_config(TrainConfig, {"dim": 2, "workers": 4, "rollout": 32, "seed": cfg.seed,
+                                          "data": str(out_dir / "worlds-2d.h5"), "world": {"max_steps": cfg.max_steps}})
+    trainer = Trainer(train_cfg, run_dir, device="cpu")
+    state = trainer.train(Budget(minutes=cfg.train_seconds / 60))
+    log(f"train: {state.counters['episodes']} episodes, {state.counters['samples']} agent-steps in "
+        f"{cfg.train_seconds:.0f} s -> {run_dir}/checkpoint.pt")
+    policy = ModelPolicy(trainer.net, train_cfg, trainer.device, source=str(run_dir / "checkpoint.pt"))
+    for row in summary.rows:
+        if row.dataset != "worlds-2d.h5":
+            continue
+        with Dataset(out_dir / row.dataset) as ds:
+            rec = eval_episode(policy, ds.world(row.index), cfg.max_steps)
+        row.model_success, row.model_on_goal = rec.success, rec.on_goal_fraction
+    log("eval: the demo-trained network on every 2D world (greedy)")
+    return run_dir
+
+
 def run_demo(out_dir: Path, cfg: DemoConfig = DemoConfig(), log: Callable[[str], None] = print) -> DemoSummary:
     from primalctl.expert.batch import SolveJob, solve_dataset
 
@@ -96,6 +129,7 @@ def run_demo(out_dir: Path, cfg: DemoConfig = DemoConfig(), log: Callable[[str],
         log(f"solve-expert: {solved.counts['solved']}/{solved.total} solved (inflation 2.0) -> {path}")
         summary.datasets.append(path)
         summary.rows.extend(_episodes(name, path, cfg))
+    summary.run_dir = _train_and_evaluate(out_dir, cfg, summary, log)
     summary.airsim_dir = _export_first_solved(out_dir / "worlds-3d.h5", out_dir / "airsim-3d")
     if summary.airsim_dir:
         log(f"export-airsim: first solved 3D world -> {summary.airsim_dir}/ (settings.json, waypoints)")

@@ -18,20 +18,22 @@ def demo(
 ) -> None:
     """Run the pipeline on small 2D and 3D worlds and print a summary.
 
-    gen-maps -> solve-expert (ODrM*) -> one greedy shortest-path episode per world for comparison ->
-    export-airsim of the first solved 3D world.
+    gen-maps -> solve-expert (ODrM*) -> a 20-second train of a small PRIMAL network on the 2D worlds ->
+    eval of that network and of the greedy shortest-path baseline -> export-airsim of a solved 3D world.
     """
     from primalctl.pipeline import DemoConfig, run_demo
 
     summary = run_demo(out, DemoConfig(seed=seed), log=lambda msg: console.print(f"[dim]{msg}[/]"))
-    table = Table(title="demo: ODrM* expert vs greedy shortest-path baseline, one episode per world")
-    for col in ("dataset", "world", "shape", "agents", "expert", "expert cost", "expert s", "greedy",
-                "greedy on goal", "greedy collisions"):
+    table = Table(title="demo: ODrM* expert, demo-trained PRIMAL and greedy baseline, one episode per world")
+    for col in ("dataset", "world", "shape", "agents", "expert", "expert cost", "expert s", "PRIMAL (20 s)",
+                "greedy", "greedy on goal"):
         table.add_column(col, justify="right")
     for r in summary.rows:
+        model = "-" if r.model_success is None else (
+            "solved" if r.model_success else f"failed ({r.model_on_goal:.0%} on goal)")
         table.add_row(r.dataset, str(r.index), "x".join(map(str, r.shape)), str(r.agents), r.expert_status,
-                      str(r.expert_cost) if r.expert_cost >= 0 else "-", f"{r.expert_time:.3f}",
-                      "solved" if r.success else "failed", f"{r.on_goal:.0%}", str(r.collisions))
+                      str(r.expert_cost) if r.expert_cost >= 0 else "-", f"{r.expert_time:.3f}", model,
+                      "solved" if r.success else "failed", f"{r.on_goal:.0%}")
     console.print(table)
     expert = sum(r.expert_status == "solved" for r in summary.rows)
     greedy = sum(r.success for r in summary.rows)

@@ -64,8 +64,10 @@ def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: st
     if checkpoint is None:
         path = shipped_model_path(dim, pred_step)
         if not path.is_file():
-            raise CheckpointError(f"no shipped model for {dim}D with pred_step {pred_step} (shipped: 2D/3D with "
-                                  "pred_step 0 and 2); train one and pass --checkpoint RUN/checkpoint.pt")
+            shipped = sorted(p.stem for p in path.parent.glob("*.pt")) if path.parent.is_dir() else []
+            raise CheckpointError(f"primalctl ships no model for {dim}D with pred_step {pred_step} (shipped: "
+                                  f"{', '.join(shipped) or 'none yet'}); train one and pass --checkpoint "
+                                  "RUN/checkpoint.pt")
     else:
         path = Path(checkpoint)
     payload = read_checkpoint(path)

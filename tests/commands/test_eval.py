@@ -1,6 +1,5 @@
 """`primalctl eval` end to end on tiny worlds: table, JSON, CSV, plots, saved paths, GIF, baseline, suite, errors."""
 
-import importlib.util
 import json
 
 import pytest
@@ -12,7 +11,6 @@ from primalctl.core.paths import validate_paths
 from primalctl.core.pathsfile import count_episodes, read_episode
 
 runner = CliRunner()
-HAS_MODELS = importlib.util.find_spec("primalctl.models") is not None
 CELL_KEYS = {"success_rate", "episodes", "agents", "mean_episode_length", "mean_sum_of_costs", "dim", "size",
              "shape", "density", "source", "map", "max_steps"}
 
@@ -149,13 +147,11 @@ def test_unknown_policy_and_missing_checkpoint(tmp_path):
     one_line_error(res, "does not exist")
 
 
-@pytest.mark.skipif(HAS_MODELS, reason="primalctl.models is installed")
-def test_model_policy_without_models_is_a_one_line_error(tmp_path):
+def test_default_model_without_a_shipped_one_is_a_one_line_error(tmp_path):
     res = runner.invoke(app, ["eval", "--agents", "2", "--size", "5", "--out", str(tmp_path / "e")])
-    one_line_error(res, "the model policy needs")
+    one_line_error(res, "ships no model for 2D with pred_step 0")
 
 
-@pytest.mark.skipif(not HAS_MODELS, reason="needs primalctl.models")
 def test_corrupt_checkpoint_is_a_one_line_error(tmp_path):
     bad = tmp_path / "checkpoint.pt"
     bad.write_bytes(b"not a checkpoint at all")

@@ -45,14 +45,15 @@ def test_checkpoint_round_trip(tmp_path):
 def test_resume_continues_counters_and_optimizer(tmp_path):
     run = tmp_path / "run"
     first = Trainer(tiny(), run, device="cpu")
-    first.train(Budget(episodes=3))
+    first.train(Budget(steps=40))
     before = dict(first.state.counters)
     step_before = first.optimizer.state_dict()["state"][0]["step"]
     again = Trainer(None, run, device="cpu", resume=True)
     assert again.state.counters["updates"] == before["updates"]
     assert again.optimizer.state_dict()["state"][0]["step"] == step_before
-    again.train(Budget(episodes=before["episodes"] + 2))
-    assert again.state.counters["episodes"] >= before["episodes"] + 2
+    again.train(Budget(steps=before["samples"] + 40))
+    assert again.state.counters["samples"] >= before["samples"] + 40
+    assert again.state.counters["updates"] > before["updates"]
     rows = (run / "metrics.csv").read_text().splitlines()
     assert len(rows) - 1 == again.state.counters["updates"]  # one row per update, across both runs
 
