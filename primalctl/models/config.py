@@ -10,10 +10,13 @@ from primalctl.errors import ConfigError
 PRESETS: dict[str, dict[str, int]] = {
     # PRIMAL's network (paper section 5.4, Fig. 4): 3x conv 128, pool, 3x conv 256, pool, conv to 500 features,
     # goal vector through a dense layer of 12, two dense 512 with a residual, LSTM 512.
-    "paper": {"conv1": 128, "conv2": 256, "features": 500, "goal_features": 12, "hidden": 512, "lstm": 512},
+    "paper": {"conv1": 128, "conv2": 256, "features": 500, "goal_features": 12, "hidden": 512, "lstm": 512,
+              "centre_channel": 0},
     # The same shape with far fewer channels: CPU-friendly, the shipped default models.
-    "small": {"conv1": 16, "conv2": 32, "features": 116, "goal_features": 12, "hidden": 128, "lstm": 128},
+    "small": {"conv1": 16, "conv2": 32, "features": 116, "goal_features": 12, "hidden": 128, "lstm": 128,
+              "centre_channel": 1},
 }
+SIZES = ("conv1", "conv2", "features", "goal_features", "hidden", "lstm", "centre_channel")
 
 
 @dataclass(frozen=True)
@@ -27,17 +30,24 @@ class ModelConfig:
     goal_features: int | None = None
     hidden: int | None = None
     lstm: int | None = None
+    # 1: the encoder also sees a constant channel marking the agent's own cell. The views are translation-
+    # equivariant and the max-pools mix positions, so without it the network cannot tell which neighbour of
+    # the agent a feature belongs to (which move is blocked); PRIMAL's network has no such channel.
+    centre_channel: int | None = None
 
     def size(self, name: str) -> int:
         value = getattr(self, name)
         return int(PRESETS[self.preset][name] if value is None else value)
 
     def resolved(self) -> ModelConfig:
-        return ModelConfig(self.preset, *(self.size(n) for n in PRESETS["paper"]))
+        return ModelConfig(self.preset, *(self.size(n) for n in SIZES))
 
     def _check(self) -> list[str]:
-        return [f"{n}: {getattr(self, n)} must be at least 1" for n in PRESETS["paper"]
-                if getattr(self, n) is not None and getattr(self, n) < 1]
+        problems = [f"{n}: {getattr(self, n)} must be at least 1" for n in SIZES[:-1]
+                    if getattr(self, n) is not None and getattr(self, n) < 1]
+        if self.centre_channel not in (None, 0, 1):
+            problems.append(f"centre_channel: {self.centre_channel} must be 0 or 1")
+        return problems
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,12 @@ class Encoder(nn.Module):
         conv = nn.Conv2d if spec.dim == 2 else nn.Conv3d
         pool = nn.MaxPool2d if spec.dim == 2 else nn.MaxPool3d
         layers: list[nn.Module] = []
-        channels, side = spec.channels, spec.view_size
+        self.centre = bool(cfg.size("centre_channel"))
+        channels, side = spec.channels + int(self.centre), spec.view_size
+        if self.centre:
+            marker = torch.zeros((1, 1) + (spec.view_size,) * spec.dim)
+            marker[(0, 0) + (spec.view_size // 2,) * spec.dim] = 1.0
+            self.register_buffer("marker", marker, persistent=False)
         for width in (cfg.size("conv1"), cfg.size("conv2")):
             for _ in range(3):
                 layers += [conv(channels, width, 3, padding=1), nn.ReLU()]
@@ -44,6 +49,8 @@ class Encoder(nn.Module):
         self.net = nn.Sequential(*layers)
 
     def forward(self, view: torch.Tensor) -> torch.Tensor:
+        if self.centre:
+            view = torch.cat([view, self.marker.to(view.dtype).expand(view.shape[0], *self.marker.shape[1:])], 1)
         return self.net(view)
 
 

@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import math
 import os
+import signal
+import threading
 import time
 from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -98,7 +100,7 @@ class Trainer:
             self.net, self.cfg = network_from(payload, what=str(self.run_dir / "checkpoint.pt"))
             self.state.counters.update(payload["counters"])
         else:
-            self.cfg = cfg
+            self.cfg = replace(cfg, model=cfg.model.resolved())  # checkpoints keep every size explicitly
             torch.manual_seed(cfg.seed + self.rank)
             self.net = build_network(spec_of(cfg), cfg.model)
         self.net.to(self.device)
@@ -225,8 +227,10 @@ class Trainer:
         return bool(flag.item() > 0)
 
     def train(self, budget: Budget, on_update: Callable[[dict[str, Any]], None] | None = None) -> TrainState:
+        """Train until the budget is spent; Ctrl-C or SIGTERM stop it after saving a checkpoint."""
         started = time.monotonic()
         last_save = time.monotonic()
+        previous = _raise_on_sigterm()
         try:
             while not self._stop(budget, started):
                 row = self.update()
@@ -242,4 +246,17 @@ class Trainer:
             self.log.close()
             if self.is_main:
                 plot_curves(self.run_dir)
+            if previous is not None:
+                signal.signal(signal.SIGTERM, previous)
         return self.state
+
+
+def _raise_on_sigterm():
+    """Turn SIGTERM into KeyboardInterrupt (so a killed run checkpoints); returns the old handler."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt
+
+    return signal.signal(signal.SIGTERM, handler)

@@ -26,7 +26,9 @@ def test_shapes(dim, preset, pred):
 def test_sizes_come_from_the_spec_and_config():
     spec = ObservationSpec(2, 7, 2)
     net = build_network(spec, ModelConfig("small", conv1=4, lstm=16))
-    assert net.encoder.net[0].in_channels == 6 and net.encoder.net[0].out_channels == 4
+    assert net.encoder.net[0].in_channels == 7 and net.encoder.net[0].out_channels == 4  # 6 + the centre marker
+    plain = build_network(spec, ModelConfig("small", centre_channel=0))
+    assert plain.encoder.net[0].in_channels == 6
     assert net.lstm.hidden_size == 16
     seq = net.forward_sequence(torch.zeros(5, 2, *spec.view_shape), torch.zeros(5, 2, 3), net.initial_state(2))
     assert seq.logits.shape == (10, 5)

@@ -126,3 +126,25 @@ def test_torchrun_two_processes(tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     payload = read_checkpoint(tmp_path / "ddp" / "checkpoint.pt")
     assert payload["counters"]["samples"] >= 60
+
+
+def test_sigterm_saves_a_checkpoint_and_resume_continues(tmp_path):
+    import signal
+    import time
+
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(yaml.safe_dump(TINY))
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-c", "from primalctl.cli import main; main()", "train", "--config", str(cfg),
+           "--out", str(out), "--minutes", "5", "--device", "cpu"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            env={**os.environ, "OMP_NUM_THREADS": "1"})
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (out / "metrics.csv").exists():
+        time.sleep(0.2)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=60) == 130
+    payload = read_checkpoint(out / "checkpoint.pt")
+    rows = (out / "metrics.csv").read_text().splitlines()
+    assert payload["counters"]["updates"] == len(rows) - 1 > 0  # every finished update is in the checkpoint
