@@ -75,3 +75,17 @@ def network_from(payload: dict[str, Any], *, dim: int | None = None, pred_step: 
     except RuntimeError as exc:
         raise CheckpointError(f"{what}: weights do not fit the network ({str(exc).splitlines()[0][:120]})") from exc
     return net, cfg
+
+
+def export_model(src: str | Path, dst: str | Path) -> Path:
+    """A small inference-only copy of a checkpoint (weights, config, spec, counters; no optimizer state),
+    e.g. to ship as ``primalctl/models/shipped/primal-<dim>d-pred<N>.pt``."""
+    payload = read_checkpoint(src)
+    payload["optimizer"] = None
+    payload["rng"] = {}
+    payload["exported_from"] = str(src)
+    dst = Path(dst)
+    tmp = dst.with_name(f".{dst.name}.{os.getpid()}.tmp")
+    torch.save(payload, tmp)
+    os.replace(tmp, dst)
+    return dst

@@ -104,6 +104,9 @@ class Collector:
                     if slots[i].imitation:
                         open_seg[i] = self._segment(slots[i], segs)
             active = [i for i in active if slots[i].running and slots[i].imitation]
+        for slot in slots:  # these environments are done with: drop their prediction mirrors
+            if slot.env is not None:
+                self.actor.forget(slot.env)
         return [s for s in segs if len(s) and s.imitation], stats
 
     def collect(self) -> tuple[list[Segment], list[EpisodeStats]]:

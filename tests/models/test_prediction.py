@@ -72,3 +72,19 @@ def test_batched_over_several_environments():
     actor = TeamActor(forced_net(envs[0], RIGHT), pred_step=1, prediction="greedy")
     view, goal, valid = actor.observe(envs, actor.initial_state(4))
     assert view.shape == (4, 5, 3, 3) and goal.shape == (4, 3) and valid.shape == (4, 5)
+
+
+def test_imitation_collection_releases_its_mirrors():
+    from primalctl.config import load_config
+    from primalctl.models.config import TrainConfig
+    from primalctl.models.rollout import Collector
+    from primalctl.models.worlds import WorldSource
+
+    cfg = load_config(TrainConfig, {"pred_step": 1, "workers": 2, "il_prob": 1.0, "world": {
+        "distribution": "uniform", "size": 6, "density": 0.0, "agents": 2, "view_size": 5}})
+    env = MAPFEnv(world=world_from_ascii("A.a"), view_size=5, pred_steps=1)
+    actor = TeamActor(forced_net(env, RIGHT), pred_step=1)
+    collector = Collector(cfg, actor, WorldSource(cfg), np.random.default_rng(0))
+    segs, stats = collector.collect_imitation(5)
+    assert len(stats) == 5 and all(s.imitation for s in segs)
+    assert actor._mirrors == {}
