@@ -5,8 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-from primalctl.core.generators import check_density
-from primalctl.errors import ConfigError
+from primalctl.core.generators import world_problems
 
 
 @dataclass(frozen=True)
@@ -36,17 +35,9 @@ class EnvConfig:
     rewards: RewardConfig = field(default_factory=RewardConfig)
 
     def _check(self) -> list[str]:
-        problems = []
-        if self.dim not in (2, 3):
-            problems.append(f"dim: {self.dim} is not supported, use 2 or 3")
+        problems = world_problems(self.dim, self.size, self.density)
         if self.num_agents < 1:
             problems.append(f"num_agents: {self.num_agents} must be at least 1")
-        if self.size < 1:
-            problems.append(f"size: {self.size} must be at least 1")
-        try:
-            check_density(self.density)
-        except ConfigError as exc:
-            problems.append(f"density: {exc}")
         if self.view_size < 3 or self.view_size % 2 == 0:
             problems.append(f"view_size: {self.view_size} must be odd and at least 3")
         if self.max_steps < 1:

@@ -28,6 +28,20 @@ def check_density(density: float) -> float:
     return float(density)
 
 
+def world_problems(dim: int, size: int, density: float, *, min_size: int = 1) -> list[str]:
+    """The problems of a (dim, size, density) world description, one message per bad key."""
+    problems = []
+    if dim not in (2, 3):
+        problems.append(f"dim: {dim} is not supported, use 2 or 3")
+    if size < min_size:
+        problems.append(f"size: {size} must be at least {min_size}")
+    try:
+        check_density(density)
+    except ConfigError as exc:
+        problems.append(f"density: {exc}")
+    return problems
+
+
 def random_obstacles(rng: np.random.Generator, shape: Sequence[int], density: float) -> np.ndarray:
     """A bool grid of ``shape`` with exactly round(density * volume) obstacles at uniform random cells."""
     check_density(density)

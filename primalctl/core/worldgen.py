@@ -17,7 +17,7 @@ import numpy as np
 from primalctl import __version__
 from primalctl.config import to_dict
 from primalctl.core.dataset import DatasetWriter
-from primalctl.core.generators import check_density, primal_world, random_world, world_on_map
+from primalctl.core.generators import primal_world, random_world, world_on_map, world_problems
 from primalctl.core.world import World
 from primalctl.errors import ConfigError
 
@@ -35,15 +35,7 @@ class GenSpec:
     scen_path: str | None = None
 
     def _check(self) -> list[str]:
-        problems = []
-        if self.dim not in (2, 3):
-            problems.append(f"dim: {self.dim} is not supported, use 2 or 3")
-        if self.size < 2:
-            problems.append(f"size: {self.size} must be at least 2")
-        try:
-            check_density(self.density)
-        except ConfigError as exc:
-            problems.append(str(exc))
+        problems = world_problems(self.dim, self.size, self.density, min_size=2)
         if self.agents < 1:
             problems.append(f"agents: {self.agents} must be at least 1")
         if self.scen_path and not self.map_path:
