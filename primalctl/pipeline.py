@@ -12,9 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from primalctl.core.baselines import ShortestPathPolicy
 from primalctl.core.dataset import Dataset
-from primalctl.core.episodes import run_episode
 from primalctl.core.worldgen import GenSpec, write_worlds
 
 
@@ -61,10 +59,13 @@ class DemoSummary:
 
 
 def _episodes(name: str, path: Path, cfg: DemoConfig) -> list[DemoRow]:
+    from primalctl.evaluation.policy import ShortestPathBaseline
+    from primalctl.evaluation.runner import run_episode
+
     rows = []
     with Dataset(path) as ds:
         for rec in ds:
-            res = run_episode(rec.world, ShortestPathPolicy(rec.world), max_steps=cfg.max_steps)
+            res = run_episode(ShortestPathBaseline(), rec.world, cfg.max_steps)
             sol = ds.solution(rec.index)
             rows.append(DemoRow(name, rec.index, rec.world.dim, rec.world.shape, rec.world.num_agents, res.success,
                                 res.steps, res.on_goal_fraction, res.collisions, res.sum_of_costs,

@@ -95,6 +95,7 @@ class Trainer:
             if self.device.type == "cuda":
                 self.device = torch.device("cuda", int(os.environ.get("LOCAL_RANK", "0")))
         self.state = TrainState()
+        self._il_debt = 0.0  # imitation episodes owed to keep their share at il_prob (fractional part)
         payload = read_checkpoint(self.run_dir / "checkpoint.pt") if resume else None
         if payload is not None:
             self.net, self.cfg = network_from(payload, what=str(self.run_dir / "checkpoint.pt"))
@@ -162,7 +163,7 @@ class Trainer:
         p = self.cfg.il_prob
         if p >= 1.0:
             return self.cfg.workers
-        self._il_debt = getattr(self, "_il_debt", 0.0) + rl_finished * p / (1.0 - p)
+        self._il_debt += rl_finished * p / (1.0 - p)
         owed = int(self._il_debt)
         self._il_debt -= owed
         return owed
