@@ -61,6 +61,8 @@ def train(
     minutes: Annotated[float | None, typer.Option(help="Budget: minutes of this run (default 30).")] = None,
     seed: Annotated[int | None, typer.Option(help="Seed.")] = None,
     resume: Annotated[Path | None, typer.Option(help="Continue the run in this folder from its checkpoint.")] = None,
+    init: Annotated[Path | None, typer.Option(
+        help="Start from this checkpoint's weights (fine-tuning); fresh optimizer and counters.")] = None,
 ) -> None:
     """Train PRIMAL / PRIMALc with A2C and imitation of the ODrM* expert; writes RUN/checkpoint.pt.
 
@@ -70,13 +72,15 @@ def train(
     from primalctl.models.trainer import Budget, Trainer
 
     if resume is not None:
-        if any(v is not None for v in (dim, pred_step, preset, config, data)):
-            fail("--resume continues a run with its saved config; drop --dim/--pred-step/--preset/--config/--data")
+        if any(v is not None for v in (dim, pred_step, preset, config, data, init)):
+            fail("--resume continues a run with its saved config; "
+                 "drop --dim/--pred-step/--preset/--config/--data/--init")
         trainer = Trainer(None, resume, device=device, resume=True)  # type: ignore[arg-type]
         run_dir = resume
     else:
         cfg = _config(config, {"dim": dim, "pred_step": pred_step, "model.preset": preset, "workers": workers,
-                               "seed": seed, "data": str(data) if data else None})
+                               "seed": seed, "data": str(data) if data else None,
+                               "init": str(init) if init else None})
         run_dir = out or Path("runs") / f"train-{cfg.dim}d-p{cfg.pred_step}"
         if (run_dir / "checkpoint.pt").exists():
             fail(f"{run_dir} already holds a run; continue it with --resume {run_dir} or choose another --out")

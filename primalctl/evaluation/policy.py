@@ -124,7 +124,8 @@ def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
     return ExpertReplay(paths)
 
 
-def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool) -> BatchPolicy:
+def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool,
+                 bf16: bool = False) -> BatchPolicy:
     """The trained model (``primalctl.models.policy.load_policy``); checkpoint None: the shipped one."""
     path = Path(checkpoint) if checkpoint is not None else None
     if path is not None and not path.is_file():
@@ -136,7 +137,7 @@ def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, 
         raise EvaluationError(f"the model policy needs {missing}, which is not installed here; "
                               "use --policy shortest-path or install primalctl with torch") from None
     try:
-        return load_policy(path, dim=dim, pred_step=pred_step, device=device, sample=sample)
+        return load_policy(path, dim=dim, pred_step=pred_step, device=device, sample=sample, bf16=bf16)
     except PrimalError:
         raise
     except Exception as exc:  # a corrupt file surfaces as whatever its reader raises
@@ -149,7 +150,7 @@ POLICIES = {"model": model_policy, "shortest-path": shortest_path_policy}
 
 
 def policy_factory(kind: str, **kwargs: Any) -> PolicyFactory:
-    """The factory of ``--policy KIND`` (``model`` takes checkpoint, dim, pred_step, device, sample)."""
+    """The factory of ``--policy KIND`` (``model`` takes checkpoint, dim, pred_step, device, sample, bf16)."""
     if kind not in POLICIES:
         raise EvaluationError(f"policy {kind!r} is not one of {', '.join(POLICIES)}")
     return PolicyFactory(POLICIES[kind], kwargs if kind == "model" else {})

@@ -90,11 +90,19 @@ class TrainConfig:
     grad_clip: float = 10.0
     normalize_advantages: bool = True
     il_prob: float = 0.5
+    # How imitation episodes are made. "replay" (PRIMAL): the expert's demonstration is replayed and its
+    # actions are the labels. "dagger": the current policy acts (sampled among valid actions) and every
+    # state it reaches is labelled with the expert's next move from there (ODrM* replanned online when the
+    # team leaves the last plan), so the network also learns to recover from its own mistakes.
+    il_mode: Literal["replay", "dagger"] = "replay"
     expert_time_limit: float = 2.0  # online expert, when no dataset is given
     expert_inflation: float = 2.0
     seed: int = 0
     checkpoint_minutes: float = 5.0
     data: str | None = None
+    # a checkpoint whose weights start this run (fine-tuning, e.g. on your own maps): same dim, pred_step,
+    # view and network sizes; the optimizer, counters and learning-rate schedule start afresh
+    init: str | None = None
 
     def _check(self) -> list[str]:
         p = []

@@ -59,8 +59,9 @@ class ModelPolicy:
 
 
 def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto",
-                sample: bool = False) -> ModelPolicy:
-    """The policy of a checkpoint (checked against dim and pred_step), or the shipped model."""
+                sample: bool = False, bf16: bool = False) -> ModelPolicy:
+    """The policy of a checkpoint (checked against dim and pred_step), or the shipped model; ``bf16`` runs
+    the network under bfloat16 autocast (faster on CPUs with bf16 support and on GPUs)."""
     if checkpoint is None:
         path = shipped_model_path(dim, pred_step)
         if not path.is_file():
@@ -72,4 +73,4 @@ def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: st
         path = Path(checkpoint)
     payload = read_checkpoint(path)
     net, cfg = network_from(payload, dim=dim, pred_step=pred_step, what=str(path))
-    return ModelPolicy(net, cfg, pick_device(device), sample=sample, source=str(path))
+    return ModelPolicy(net, cfg, pick_device(device), sample=sample, source=str(path), bf16=bf16)

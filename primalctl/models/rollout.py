@@ -3,7 +3,9 @@
 Episodes are of PRIMAL's two kinds: reinforcement learning (actions sampled among valid ones), collected
 ``rollout`` lock-steps at a time with workers restarting finished episodes at once; and imitation (the
 expert's actions replayed in the environment, the network still run so that PRIMALc's prediction maps
-and the recurrent state follow the current policy), collected as whole episodes. Each worker's slice of
+and the recurrent state follow the current policy), collected as whole episodes. With ``il_mode: dagger``
+an imitation episode is acted by the policy itself and each state is labelled with the expert's next move
+from that state (see ``ExpertLabeller``). Each worker's slice of
 an episode within a rollout is a Segment, the unit of an n-step update.
 """
 
@@ -15,6 +17,7 @@ import numpy as np
 import torch
 
 from primalctl.core.env import MAPFEnv
+from primalctl.expert import solve
 from primalctl.models.actor import State, TeamActor
 from primalctl.models.config import TrainConfig
 from primalctl.models.prediction import to_tensors
@@ -46,6 +49,38 @@ class EpisodeStats:
     reward: float  # mean per agent
 
 
+class ExpertLabeller:
+    """The expert's next joint move from wherever the team stands (DAgger's labels).
+
+    The last ODrM* plan is kept; while the team is where that plan puts it, its next move is the label,
+    otherwise the expert replans from the current positions. A move into a cell that another agent holds
+    now (a "follow", allowed by the collision model but outside the valid-action mask the policy learns)
+    is labelled as standing still: the cell is free one step later and the expert replans then.
+    """
+
+    def __init__(self, inflation: float, time_limit: float) -> None:
+        self.inflation, self.time_limit = inflation, time_limit
+        self.plan: np.ndarray | None = None
+        self.t = 0
+        self.solves = 0
+
+    def label(self, env: MAPFEnv, valid: np.ndarray) -> np.ndarray | None:
+        """(N,) expert actions for the current state (``valid``: (N, A) mask), or None when unsolved in time."""
+        pos = env.positions
+        if self.plan is None or self.t + 1 >= len(self.plan) or not np.array_equal(self.plan[self.t], pos):
+            w = env.world
+            sol = solve(w.obstacles, pos, w.goals, inflation=self.inflation, time_limit=self.time_limit)
+            self.solves += 1
+            if not sol.solved:
+                return None
+            self.plan, self.t = sol.paths, 0
+            if len(self.plan) < 2:  # everyone on goal already
+                return np.zeros(len(pos), dtype=np.int64)
+        actions = paths_to_actions(self.plan[self.t:self.t + 2])[0]
+        self.t += 1
+        return np.where(valid[np.arange(len(actions)), actions], actions, 0)
+
+
 @dataclass
 class Slot:
     """One worker: its environment, current episode and recurrent state."""
@@ -54,6 +89,7 @@ class Slot:
     imitation: bool = False
     expert: np.ndarray | None = None  # (T, N) expert actions
     expert_paths: np.ndarray | None = None
+    labeller: ExpertLabeller | None = None  # DAgger imitation episodes
     state: State | None = None
     t: int = 0
     reward: float = 0.0
@@ -65,6 +101,7 @@ class Collector:
         self.cfg, self.actor, self.source, self.rng = cfg, actor, source, rng
         self.slots = [Slot() for _ in range(cfg.workers)]
         self.mismatches = 0
+        self.unlabelled = 0  # DAgger episodes cut short because the expert found no plan in time
 
     def _env_for(self, world) -> MAPFEnv:
         w = self.cfg.world
@@ -72,13 +109,15 @@ class Collector:
                        training=True, blocking=True, copy_obs=False)
 
     def _start(self, slot: Slot, imitation: bool = False) -> None:
-        demo = self.source.demonstration(self.rng) if imitation else None
+        dagger = imitation and self.cfg.il_mode == "dagger"
+        demo = self.source.demonstration(self.rng) if imitation and not dagger else None
         world = demo[0] if demo else self.source.world(self.rng)
         if slot.env is not None:
             self.actor.forget(slot.env)
         slot.env = self._env_for(world)
         slot.env.reset(options={"world": world})
-        slot.imitation = demo is not None
+        slot.imitation = demo is not None or dagger
+        slot.labeller = ExpertLabeller(self.cfg.expert_inflation, self.cfg.expert_time_limit) if dagger else None
         slot.expert_paths = demo[1] if demo else None
         slot.expert = paths_to_actions(demo[1]) if demo else None
         slot.state = self.actor.initial_state(world.num_agents)
@@ -109,20 +148,26 @@ class Collector:
                 self.actor.forget(slot.env)
         return [s for s in segs if len(s) and s.imitation], stats
 
+    def _dagger_coin(self) -> bool:
+        """With ``il_mode: dagger`` a worker's next episode is a DAgger one with probability ``il_prob``."""
+        return self.cfg.il_mode == "dagger" and bool(self.rng.random() < self.cfg.il_prob)
+
     def collect(self) -> tuple[list[Segment], list[EpisodeStats]]:
-        """``rollout`` lock-steps of every RL worker; a worker whose episode ends starts the next at once."""
+        """``rollout`` lock-steps of every worker; a worker whose episode ends starts the next at once.
+
+        Episodes are RL ones, or (``il_mode: dagger``) DAgger imitation ones at the share ``il_prob``."""
         segs: list[Segment] = []
         open_seg: list[Segment] = []
         for slot in self.slots:
             if not slot.running:
-                self._start(slot)
+                self._start(slot, imitation=self._dagger_coin())
             open_seg.append(self._segment(slot, segs))
         stats: list[EpisodeStats] = []
         for _ in range(self.cfg.rollout):
             ended = self._advance(open_seg, stats, self.slots, list(range(len(self.slots))))
             self._bootstrap([i for i in ended if not open_seg[i].terminal], open_seg)
             for i in ended:
-                self._start(self.slots[i])
+                self._start(self.slots[i], imitation=self._dagger_coin())
                 open_seg[i] = self._segment(self.slots[i], segs)
         self._bootstrap([i for i, seg in enumerate(open_seg) if len(seg)], open_seg)
         return [s for s in segs if len(s)], stats
@@ -143,19 +188,30 @@ class Collector:
         ended = []
         for k, (i, slot) in enumerate(zip(index, slots, strict=True)):
             lo, hi = bounds[k], bounds[k + 1]
-            actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]
+            label = None
+            if slot.labeller is not None:
+                label = slot.labeller.label(slot.env, step.valid[lo:hi])
+                if label is None:  # the expert found no plan in time: end the episode, keep what it taught
+                    self.unlabelled += 1
+                    slot.running = False
+                    stats.append(EpisodeStats(True, False, slot.t, slot.reward))
+                    ended.append(i)
+                    continue
+                actions = step.actions[lo:hi]
+            else:
+                actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]
             _, _, term, trunc, info = slot.env.step(actions)
             seg = open_seg[i]
             seg.view.append(step.view[lo:hi])
             seg.goal.append(step.goal[lo:hi])
             seg.valid.append(step.valid[lo:hi])
             seg.blocking.append(info["blocking"].astype(np.float32))
-            seg.actions.append(np.asarray(actions, dtype=np.int64))
+            seg.actions.append(np.asarray(actions if label is None else label, dtype=np.int64))
             seg.rewards.append(info["rewards"])
             slot.state = (h[:, lo:hi], c[:, lo:hi])
             slot.t += 1
             slot.reward += float(info["rewards"].mean())
-            if slot.imitation and (slot.t >= len(slot.expert)
+            if slot.imitation and slot.labeller is None and (slot.t >= len(slot.expert)
                                    or not np.array_equal(slot.env.positions, slot.expert_paths[slot.t])):
                 if not term:
                     self.mismatches += int(slot.t < len(slot.expert))  # the replay left the demonstration

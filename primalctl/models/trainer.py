@@ -78,6 +78,19 @@ class _Sequence(torch.nn.Module):
         return self.net.forward_sequence(view, goal, state, mask)
 
 
+def _initial_network(cfg: TrainConfig) -> PrimalNet:
+    """A fresh network, or the weights of ``cfg.init`` when fine-tuning (checked against ``cfg``)."""
+    if not cfg.init:
+        return build_network(spec_of(cfg), cfg.model)
+    what = f"init checkpoint {cfg.init}"
+    net, saved = network_from(read_checkpoint(cfg.init), dim=cfg.dim, pred_step=cfg.pred_step, what=what)
+    if saved.world.view_size != cfg.world.view_size or saved.model.resolved() != cfg.model:
+        raise ConfigError(f"{what} has view {saved.world.view_size} and network {to_dict(saved.model.resolved())}, "
+                          f"this run asks for view {cfg.world.view_size} and {to_dict(cfg.model)}; "
+                          "drop the model/view settings that differ or choose another checkpoint")
+    return net
+
+
 def _distributed() -> tuple[int, int]:
     world = int(os.environ.get("WORLD_SIZE", "1"))
     return (int(os.environ.get("RANK", "0")), world) if world > 1 else (0, 1)
@@ -103,7 +116,7 @@ class Trainer:
         else:
             self.cfg = replace(cfg, model=cfg.model.resolved())  # checkpoints keep every size explicitly
             torch.manual_seed(cfg.seed + self.rank)
-            self.net = build_network(spec_of(cfg), cfg.model)
+            self.net = _initial_network(self.cfg)
         self.net.to(self.device)
         self.optimizer = self._optimizer()
         self.rng = np.random.default_rng([self.cfg.seed, self.rank])
@@ -175,6 +188,12 @@ class Trainer:
         for group in self.optimizer.param_groups:
             group["lr"] = self.lr()
         losses, grad_norm, samples, stats = {}, 0.0, 0, []
+        if self.cfg.il_mode == "dagger":  # RL and DAgger episodes share the workers' lock-step rollouts
+            segs, stats = self.collector.collect()
+            losses, grad_norm, samples = self._step(segs)
+            if not any(s.imitation for s in segs):
+                losses.pop("imitation", None)
+            return self._account(stats, samples, losses, grad_norm, time.perf_counter() - t0)
         if self.cfg.il_prob < 1.0:
             segs, stats = self.collector.collect()
             losses, grad_norm, samples = self._step(segs)
@@ -205,7 +224,9 @@ class Trainer:
         c["il_episodes"] += int(new[2])
         c["rl_episodes"] = c["episodes"] - c["il_episodes"]
         c["elapsed_s"] += seconds
-        self.state.recent.extend(s for s in stats if not s.imitation)
+        # episodes the policy acted in: RL ones, and DAgger's imitation ones (its own actions, expert labels)
+        acted = self.cfg.il_mode == "dagger"
+        self.state.recent.extend(s for s in stats if acted or not s.imitation)
         recent = list(self.state.recent)
         row = {"update": c["updates"], "episodes": c["episodes"], "samples": c["samples"],
                "elapsed_s": round(c["elapsed_s"], 2), "samples_per_s": int(new[1]) / max(seconds, 1e-9),

@@ -174,10 +174,10 @@ class FakeModels:
     def __init__(self, fail=None):
         self.calls, self.fail = [], fail
 
-    def load_policy(self, checkpoint, *, dim, pred_step, device, sample):
+    def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16):
         from primalctl.evaluation.policy import ShortestPathBaseline
 
-        self.calls.append((checkpoint, dim, pred_step, device, sample))
+        self.calls.append((checkpoint, dim, pred_step, device, sample, bf16))
         if self.fail:
             raise self.fail
         models = self
@@ -208,14 +208,15 @@ def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, mon
     ckpt = tmp_path / "checkpoint.pt"
     ckpt.write_bytes(b"weights")
     res = runner.invoke(app, ["eval", "--checkpoint", str(ckpt), "--pred-step", "2", "--device", "cpu", "--sample",
-                              "--size", "8", "--agents", "3", "--episodes", "1", "--out", str(tmp_path / "m")])
+                              "--bf16", "--size", "8", "--agents", "3", "--episodes", "1",
+                              "--out", str(tmp_path / "m")])
     ok(res)
-    assert fake.calls == [(ckpt, 2, 2, "cpu", True)]
+    assert fake.calls == [(ckpt, 2, 2, "cpu", True, True)]
     assert fake.channels == 4 + 2
     assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model"
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--dim", "3",
                            "--out", str(tmp_path / "m3")]))
-    assert fake.calls[-1] == (None, 3, 0, "auto", False)
+    assert fake.calls[-1] == (None, 3, 0, "auto", False, False)
 
 
 def test_unreadable_checkpoint_is_one_line_naming_it(tmp_path, monkeypatch):

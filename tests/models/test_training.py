@@ -148,3 +148,71 @@ def test_sigterm_saves_a_checkpoint_and_resume_continues(tmp_path):
     payload = read_checkpoint(out / "checkpoint.pt")
     rows = (out / "metrics.csv").read_text().splitlines()
     assert payload["counters"]["updates"] == len(rows) - 1 > 0  # every finished update is in the checkpoint
+
+
+def _corridor_env(starts, goals):
+    import numpy as np
+
+    from primalctl.core.env import MAPFEnv
+    from primalctl.core.world import World
+
+    obstacles = np.ones((3, 5), dtype=bool)
+    obstacles[1] = False
+    world = World(obstacles, np.array(starts), np.array(goals))
+    env = MAPFEnv(world=world, view_size=5, max_steps=20)
+    _, info = env.reset()
+    return env, info
+
+
+def test_dagger_labels_follow_the_plan_and_replan_after_a_deviation():
+    import numpy as np
+
+    from primalctl.models.rollout import ExpertLabeller
+
+    env, info = _corridor_env([[1, 0]], [[1, 3]])
+    lab = ExpertLabeller(inflation=1.0, time_limit=1.0)
+    right = 3  # action 2a+1 for axis a=1: +column
+    assert lab.label(env, info["valid_actions"]).tolist() == [right] and lab.solves == 1
+    _, _, _, _, info = env.step([right])
+    assert lab.label(env, info["valid_actions"]).tolist() == [right] and lab.solves == 1  # still on the plan
+    _, _, _, _, info = env.step([right + 1])  # the policy steps back instead: the expert replans
+    assert lab.label(env, info["valid_actions"]).tolist() == [right] and lab.solves == 2
+    np.testing.assert_array_equal(env.positions, [[1, 0]])
+
+
+def test_dagger_labels_a_follow_move_as_standing_still():
+    from primalctl.models.rollout import ExpertLabeller
+
+    # agent 0 behind agent 1, both heading right: the optimal plan moves them together (0 follows 1), which
+    # the valid-action mask forbids; the label makes 0 wait one step instead
+    env, info = _corridor_env([[1, 0], [1, 1]], [[1, 3], [1, 4]])
+    labels = ExpertLabeller(inflation=1.0, time_limit=1.0).label(env, info["valid_actions"])
+    assert labels.tolist() == [0, 3]
+
+
+def test_dagger_training_labels_every_step_with_the_expert(tmp_path):
+    tr = Trainer(tiny(il_mode="dagger", il_prob=1.0), tmp_path / "run", device="cpu")
+    segs, stats = tr.collector.collect()
+    assert segs and all(s.imitation for s in segs)
+    import numpy as np
+
+    for seg in segs:  # every label is a valid move of the state it labels
+        for valid, labels in zip(seg.valid, seg.actions, strict=True):
+            assert valid.astype(bool)[np.arange(len(labels)), labels].all()
+    row = tr.update()
+    assert row["il_episodes"] == row["episodes"] and row["loss_imitation"] == row["loss_imitation"]  # not NaN
+    assert tr.collector.slots[0].labeller.solves >= 1
+
+
+def test_init_starts_from_a_checkpoint_and_refuses_a_mismatch(tmp_path):
+    first = Trainer(tiny(), tmp_path / "a", device="cpu")
+    first.train(Budget(steps=40))
+    ckpt = str(tmp_path / "a" / "checkpoint.pt")
+    tuned = Trainer(tiny(init=ckpt, world={**TINY["world"], "size": 8}), tmp_path / "b", device="cpu")
+    for a, b in zip(tuned.net.state_dict().values(), first.net.state_dict().values(), strict=True):
+        assert torch.equal(a, b)
+    assert tuned.state.counters["updates"] == 0
+    with pytest.raises(ConfigError, match="pred_step"):
+        Trainer(tiny(init=ckpt, pred_step=2), tmp_path / "c", device="cpu")
+    with pytest.raises(ConfigError, match="network"):
+        Trainer(tiny(init=ckpt, model={**TINY["model"], "hidden": 32}), tmp_path / "d", device="cpu")
