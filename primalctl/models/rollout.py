@@ -103,10 +103,13 @@ class Collector:
         self.mismatches = 0
         self.unlabelled = 0  # DAgger episodes cut short because the expert found no plan in time
 
-    def _env_for(self, world) -> MAPFEnv:
+    def _env_for(self, world, back_rule: bool = True) -> MAPFEnv:
+        """``back_rule``: PRIMAL's training mask, which also forbids stepping back to the cell just left. DAgger
+        episodes go without it, as evaluation does: the expert may rightly step back, and the rule depends on
+        the previous position, which the observation does not show."""
         w = self.cfg.world
         return MAPFEnv(world=world, view_size=w.view_size, max_steps=w.max_steps, pred_steps=self.cfg.pred_step,
-                       training=True, blocking=True, copy_obs=False)
+                       training=back_rule, blocking=True, copy_obs=False)
 
     def _start(self, slot: Slot, imitation: bool = False) -> None:
         dagger = imitation and self.cfg.il_mode == "dagger"
@@ -114,7 +117,7 @@ class Collector:
         world = demo[0] if demo else self.source.world(self.rng)
         if slot.env is not None:
             self.actor.forget(slot.env)
-        slot.env = self._env_for(world)
+        slot.env = self._env_for(world, back_rule=not dagger)
         slot.env.reset(options={"world": world})
         slot.imitation = demo is not None or dagger
         slot.labeller = ExpertLabeller(self.cfg.expert_inflation, self.cfg.expert_time_limit) if dagger else None

@@ -202,6 +202,7 @@ def test_dagger_training_labels_every_step_with_the_expert(tmp_path):
     row = tr.update()
     assert row["il_episodes"] == row["episodes"] and row["loss_imitation"] == row["loss_imitation"]  # not NaN
     assert tr.collector.slots[0].labeller.solves >= 1
+    assert not tr.collector.slots[0].env.config.training  # the evaluation's mask: no back-move rule
 
 
 def test_init_starts_from_a_checkpoint_and_refuses_a_mismatch(tmp_path):
