@@ -5,7 +5,8 @@ advantage A = R - V (standardised per batch unless disabled); value loss (R - V)
 -log pi_valid(a) A and an entropy bonus, with pi_valid the policy renormalised over the valid actions the
 action was drawn from (drawing among valid actions but scoring the full softmax drives the mass onto
 invalid actions and collapses the policy). Every step: the
-valid-action loss (binary cross-entropy between sigmoid(policy logits) and the valid mask, eq. 8/10) and
+valid-action loss (binary cross-entropy between sigmoid(policy logits) and the valid mask, summed over the
+actions as in eq. 8; eq. 10) and
 the blocking loss (eq. 9). Imitation steps: cross-entropy on the expert's action. Means over real steps.
 """
 
@@ -112,8 +113,9 @@ def compute_losses(model: torch.nn.Module, batch: Batch, cfg: TrainConfig) -> di
         "value": _mean((batch.returns.flatten() - out.value) ** 2, rl),
         "policy": _mean(-logp_rl * advantage, rl),
         "entropy": _mean(entropy, rl),
+        # eq. 8 sums over the actions (a mean over them would weigh validity 5-7 times less than PRIMAL)
         "valid": _mean(F.binary_cross_entropy_with_logits(
-            out.logits, batch.valid.flatten(0, 1), reduction="none").mean(1), mask),
+            out.logits, batch.valid.flatten(0, 1), reduction="none").sum(1), mask),
         "blocking": _mean(F.binary_cross_entropy_with_logits(
             out.blocking, batch.blocking.flatten(), reduction="none"), mask),
         "imitation": _mean(-logp_il, il),
