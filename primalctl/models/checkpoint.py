@@ -61,7 +61,10 @@ def read_checkpoint(path: str | Path) -> dict[str, Any]:
 def network_from(payload: dict[str, Any], *, dim: int | None = None, pred_step: int | None = None,
                  what: str = "the checkpoint") -> tuple[PrimalNet, TrainConfig]:
     """Rebuild the network of a checkpoint payload, checked against the requested dim / pred_step."""
-    cfg = load_config(TrainConfig, payload["config"])
+    config = payload["config"]
+    if "layer_norm" not in config.get("model", {"layer_norm": 0}):  # written before the switch existed
+        config = {**config, "model": {**config["model"], "layer_norm": 0}}
+    cfg = load_config(TrainConfig, config)
     saved = payload["obs_spec"]
     if dim is not None or pred_step is not None:
         check_matches(saved, saved["dim"] if dim is None else dim,

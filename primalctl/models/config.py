@@ -11,12 +11,13 @@ PRESETS: dict[str, dict[str, int]] = {
     # PRIMAL's network (paper section 5.4, Fig. 4): 3x conv 128, pool, 3x conv 256, pool, conv to 500 features,
     # goal vector through a dense layer of 12, two dense 512 with a residual, LSTM 512.
     "paper": {"conv1": 128, "conv2": 256, "features": 500, "goal_features": 12, "hidden": 512, "lstm": 512,
-              "centre_channel": 0},
+              "centre_channel": 0, "layer_norm": 0},
     # The same shape with far fewer channels: CPU-friendly, the shipped default models.
     "small": {"conv1": 16, "conv2": 32, "features": 116, "goal_features": 12, "hidden": 128, "lstm": 128,
-              "centre_channel": 1},
+              "centre_channel": 1, "layer_norm": 1},
 }
-SIZES = ("conv1", "conv2", "features", "goal_features", "hidden", "lstm", "centre_channel")
+SIZES = ("conv1", "conv2", "features", "goal_features", "hidden", "lstm", "centre_channel", "layer_norm")
+SWITCHES = ("centre_channel", "layer_norm")
 
 
 @dataclass(frozen=True)
@@ -34,6 +35,10 @@ class ModelConfig:
     # equivariant and the max-pools mix positions, so without it the network cannot tell which neighbour of
     # the agent a feature belongs to (which move is blocked); PRIMAL's network has no such channel.
     centre_channel: int | None = None
+    # 1: layer normalisation of the features entering the LSTM. Without it the unbounded ReLU features grow
+    # into the thousands and saturate the LSTM's gates, and the network stops learning (docs/results.md);
+    # PRIMAL's network has no such layer.
+    layer_norm: int | None = None
 
     def size(self, name: str) -> int:
         value = getattr(self, name)
@@ -43,10 +48,10 @@ class ModelConfig:
         return ModelConfig(self.preset, *(self.size(n) for n in SIZES))
 
     def _check(self) -> list[str]:
-        problems = [f"{n}: {getattr(self, n)} must be at least 1" for n in SIZES[:-1]
-                    if getattr(self, n) is not None and getattr(self, n) < 1]
-        if self.centre_channel not in (None, 0, 1):
-            problems.append(f"centre_channel: {self.centre_channel} must be 0 or 1")
+        problems = [f"{n}: {getattr(self, n)} must be at least 1" for n in SIZES if n not in SWITCHES
+                    and getattr(self, n) is not None and getattr(self, n) < 1]
+        problems += [f"{n}: {getattr(self, n)} must be 0 or 1" for n in SWITCHES
+                     if getattr(self, n) not in (None, 0, 1)]
         return problems
 
 

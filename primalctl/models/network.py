@@ -1,8 +1,9 @@
 """PRIMAL's actor-critic network (paper section 5.4, Fig. 4), in 2D or 3D, built from an ObservationSpec.
 
 encoder (conv stack over the 4 + K view channels) + goal vector (dense) -> two dense layers with a residual
--> LSTM -> heads: policy logits (5 or 7 actions), value, blocking logit. Valid-action predictions are the
-sigmoid of the policy logits (paper eq. 10). Every 2D kernel becomes its 3D counterpart in 3D.
+-> (layer norm, ``small`` preset) -> LSTM -> heads: policy logits (5 or 7 actions), value, blocking logit.
+Valid-action predictions are the sigmoid of the policy logits (paper eq. 10). Every 2D kernel becomes its
+3D counterpart in 3D.
 """
 
 from __future__ import annotations
@@ -69,6 +70,7 @@ class PrimalNet(nn.Module):
         self.fc_in = nn.Linear(joint, hidden)
         self.fc1 = nn.Linear(hidden, hidden)
         self.fc2 = nn.Linear(hidden, hidden)
+        self.norm = nn.LayerNorm(hidden) if self.cfg.size("layer_norm") else nn.Identity()
         self.lstm = nn.LSTM(hidden, lstm)
         self.policy = nn.Linear(lstm, spec.num_actions)
         self.value = nn.Linear(lstm, 1)
@@ -86,7 +88,7 @@ class PrimalNet(nn.Module):
         goal = goal * self.goal_scale
         x = torch.cat([self.encoder(view), self.goal(goal)], dim=1)
         x = torch.relu(self.fc_in(x))
-        return torch.relu(self.fc2(torch.relu(self.fc1(x))) + x)
+        return self.norm(torch.relu(self.fc2(torch.relu(self.fc1(x))) + x))
 
     def forward(self, view: torch.Tensor, goal: torch.Tensor,
                 state: tuple[torch.Tensor, torch.Tensor]) -> NetOutput:
