@@ -100,6 +100,9 @@ class TrainConfig:
     # state it reaches is labelled with the expert's next move from there (ODrM* replanned online when the
     # team leaves the last plan), so the network also learns to recover from its own mistakes.
     il_mode: Literal["replay", "dagger"] = "replay"
+    # share of DAgger episodes acted greedily (argmax over the valid actions, as evaluated) instead of sampled:
+    # the greedy policy's own dead ends get labelled too
+    dagger_greedy: float = 0.0
     expert_time_limit: float = 2.0  # online expert, when no dataset is given
     expert_inflation: float = 2.0
     seed: int = 0
@@ -121,8 +124,8 @@ class TrainConfig:
             p.append(f"lr_adapt_coeff: {self.lr_adapt_coeff} must be 0 or more")
         if not 0 < self.gamma <= 1:
             p.append(f"gamma: {self.gamma} must be in (0, 1]")
-        if not 0 <= self.il_prob <= 1:
-            p.append(f"il_prob: {self.il_prob} must be in [0, 1]")
+        p += [f"{k}: {getattr(self, k)} must be in [0, 1]" for k in ("il_prob", "dagger_greedy")
+              if not 0 <= getattr(self, k) <= 1]
         if self.grad_clip <= 0:
             p.append(f"grad_clip: {self.grad_clip} must be positive")
         if self.workers < 1:

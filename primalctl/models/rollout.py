@@ -90,6 +90,7 @@ class Slot:
     expert: np.ndarray | None = None  # (T, N) expert actions
     expert_paths: np.ndarray | None = None
     labeller: ExpertLabeller | None = None  # DAgger imitation episodes
+    greedy: bool = False  # a DAgger episode acted greedily
     state: State | None = None
     t: int = 0
     reward: float = 0.0
@@ -121,6 +122,7 @@ class Collector:
         slot.env.reset(options={"world": world})
         slot.imitation = demo is not None or dagger
         slot.labeller = ExpertLabeller(self.cfg.expert_inflation, self.cfg.expert_time_limit) if dagger else None
+        slot.greedy = dagger and bool(self.rng.random() < self.cfg.dagger_greedy)
         slot.expert_paths = demo[1] if demo else None
         slot.expert = paths_to_actions(demo[1]) if demo else None
         slot.state = self.actor.initial_state(world.num_agents)
@@ -201,6 +203,9 @@ class Collector:
                     ended.append(i)
                     continue
                 actions = step.actions[lo:hi]
+                if slot.greedy:
+                    logits = step.out.logits[lo:hi].float().cpu().numpy()
+                    actions = np.where(step.valid[lo:hi], logits, -np.inf).argmax(axis=1)
             else:
                 actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]
             _, _, term, trunc, info = slot.env.step(actions)
