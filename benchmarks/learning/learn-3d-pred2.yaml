@@ -1,0 +1,13 @@
+# Learning check (issue 4): 3D, 8x8x8 at 10% density, 4 agents, small preset with a 7^3 view, 30 CPU minutes.
+dim: 3
+pred_step: 2
+workers: 16
+rollout: 32
+lr: 0.001
+grad_clip: 40.0
+il_prob: 1.0
+il_mode: dagger
+dagger_greedy: 0.5
+expert_inflation: 1.0
+expert_time_limit: 1.0
+world: {distribution: uniform, size: 8, density: 0.1, agents: 4, max_steps: 64, view_size: 7}
