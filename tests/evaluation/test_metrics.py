@@ -116,3 +116,26 @@ def test_aggregate_without_successes_has_no_costs():
 
 def test_ratio_edge_cases():
     assert ratio(None, 3) is None and ratio(0, 0) == 1.0 and ratio(3, 0) is None and ratio(6, 3) == 2.0
+
+
+def test_a_policy_sets_the_view_side_it_was_trained_with():
+    import numpy as np
+
+    from primalctl.core.world import World
+    from primalctl.evaluation.policy import ShortestPathBaseline
+    from primalctl.evaluation.runner import run_episode
+
+    class SevenView(ShortestPathBaseline):
+        seen: list = []
+
+        def env_kwargs(self):
+            return {"view_size": 7, "pred_steps": 0}
+
+        def act(self, env, obs, info):
+            self.seen.append(obs["view"].shape[-1])
+            return super().act(env, obs, info)
+
+    world = World(np.zeros((6, 6), bool), np.array([[0, 0]]), np.array([[0, 3]]))
+    policy = SevenView()
+    assert run_episode(policy, world, 20).success
+    assert set(policy.seen) == {7}
