@@ -35,8 +35,8 @@ def _view(row: dict) -> Table:
     t.add_row("updates / episodes",
               f"{row['update']} / {row['episodes']} (RL {row['rl_episodes']}, IL {row['il_episodes']})")
     t.add_row("agent-steps", f"{row['samples']:,} ({row['samples_per_s']:,.0f}/s)")
-    t.add_row("RL reward per agent (last 100)", fmt(row["rl_reward"], ".2f"))
-    t.add_row("RL success rate (last 100)", fmt(row["success_rate"], ".0%"))
+    t.add_row("reward per agent (policy-acted, last 100)", fmt(row["rl_reward"], ".2f"))
+    t.add_row("success rate (policy-acted, last 100)", fmt(row["success_rate"], ".0%"))
     t.add_row("imitation loss", fmt(row["loss_imitation"], ".3f"))
     t.add_row("value / valid / blocking loss",
               f"{row['loss_value']:.3f} / {row['loss_valid']:.3f} / {row['loss_blocking']:.3f}")

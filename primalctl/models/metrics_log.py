@@ -65,7 +65,8 @@ def plot_curves(run_dir: Path) -> Path | None:
     import matplotlib.pyplot as plt
 
     x = [r["samples"] for r in rows]
-    panels = [("rl_reward", "RL reward per agent (episode mean)"), ("success_rate", "RL success rate (last 100)"),
+    panels = [("rl_reward", "reward per agent, policy-acted episodes"),
+              ("success_rate", "success rate, policy-acted (last 100)"),
               ("loss_imitation", "imitation loss"), ("loss_valid", "valid-action loss"),
               ("loss_value", "value loss"), ("samples_per_s", "samples per second")]
     fig, axes = plt.subplots(2, 3, figsize=(13, 7))
