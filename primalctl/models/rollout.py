@@ -56,6 +56,11 @@ class ExpertLabeller:
     otherwise the expert replans from the current positions. A move into a cell that another agent holds
     now (a "follow", allowed by the collision model but outside the valid-action mask the policy learns)
     is labelled as standing still: the cell is free one step later and the expert replans then.
+
+    The expert sees the agents sorted by position (row-major), not in their index order. Where two plans
+    cost the same (two agents meeting, either may wait) its choice then depends on where the agents stand,
+    which each agent sees, and not on their indices, which none does: the labels are equivariant to a
+    renumbering of the agents, and a greedy policy can learn one consistent rule for who yields.
     """
 
     def __init__(self, inflation: float, time_limit: float) -> None:
@@ -69,11 +74,13 @@ class ExpertLabeller:
         pos = env.positions
         if self.plan is None or self.t + 1 >= len(self.plan) or not np.array_equal(self.plan[self.t], pos):
             w = env.world
-            sol = solve(w.obstacles, pos, w.goals, inflation=self.inflation, time_limit=self.time_limit)
+            order = np.lexsort(pos.T[::-1])  # row-major order of the current positions
+            sol = solve(w.obstacles, pos[order], w.goals[order], inflation=self.inflation,
+                        time_limit=self.time_limit)
             self.solves += 1
             if not sol.solved:
                 return None
-            self.plan, self.t = sol.paths, 0
+            self.plan, self.t = sol.paths[:, np.argsort(order)], 0
             if len(self.plan) < 2:  # everyone on goal already
                 return np.zeros(len(pos), dtype=np.int64)
         actions = paths_to_actions(self.plan[self.t:self.t + 2])[0]
