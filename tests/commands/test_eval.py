@@ -148,14 +148,16 @@ def test_unknown_policy_and_missing_checkpoint(tmp_path):
 
 
 def test_default_model_without_a_shipped_one_is_a_one_line_error(tmp_path):
-    res = runner.invoke(app, ["eval", "--dim", "3", "--agents", "2", "--size", "5", "--out", str(tmp_path / "e")])
-    one_line_error(res, "ships no model for 3D with pred_step 0")
-
-
-@pytest.mark.parametrize("pred", ["0", "2"])
-def test_shipped_2d_models_run_by_default(tmp_path, pred):
-    res = runner.invoke(app, ["eval", "--pred-step", pred, "--agents", "3", "--size", "8", "--episodes", "2",
+    res = runner.invoke(app, ["eval", "--dim", "3", "--pred-step", "3", "--agents", "2", "--size", "5",
                               "--out", str(tmp_path / "e")])
+    one_line_error(res, "ships no model for 3D with pred_step 3")
+
+
+@pytest.mark.parametrize("dim", ["2", "3"])
+@pytest.mark.parametrize("pred", ["0", "2"])
+def test_shipped_models_run_by_default(tmp_path, dim, pred):
+    res = runner.invoke(app, ["eval", "--dim", dim, "--pred-step", pred, "--agents", "3", "--size", "8",
+                              "--episodes", "2", "--out", str(tmp_path / "e")])
     assert res.exit_code == 0, res.output
     assert (tmp_path / "e" / "results.json").exists()
 

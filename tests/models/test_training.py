@@ -237,3 +237,48 @@ def test_dagger_greedy_episodes_act_by_argmax_over_valid_actions(tmp_path):
     np.testing.assert_array_equal(probe.positions, before)
     probe.step(expected)
     np.testing.assert_array_equal(env.positions, probe.positions)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("pred", [0, 2])
+def test_shipped_models_are_small_inference_only_and_match_their_names(dim, pred):
+    from primalctl.models.policy import shipped_model_path
+
+    path = shipped_model_path(dim, pred)
+    assert path.stat().st_size <= 5 * 2**20
+    payload = read_checkpoint(path)
+    assert payload["optimizer"] is None
+    net, cfg = network_from(payload, dim=dim, pred_step=pred)
+    assert cfg.model.preset == "small"
+
+
+def test_learning_check_configs_load():
+    from pathlib import Path
+
+    from primalctl.config import load_yaml
+
+    configs = sorted((Path(__file__).parents[2] / "benchmarks" / "learning").glob("*.yaml"))
+    assert len(configs) == 4
+    for path in configs:
+        cfg = load_yaml(TrainConfig, path)
+        assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
+
+
+def test_dagger_labels_do_not_depend_on_agent_numbering():
+    import numpy as np
+
+    from primalctl.core.env import MAPFEnv
+    from primalctl.core.generators import random_world
+    from primalctl.core.world import World
+    from primalctl.models.rollout import ExpertLabeller
+
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        w = random_world(rng, 2, 8, 0.1, 5)
+        perm = rng.permutation(5)
+        labels = []
+        for world in (w, World(w.obstacles, w.starts[perm], w.goals[perm])):
+            env = MAPFEnv(world=world, view_size=5)
+            _, info = env.reset()
+            labels.append(ExpertLabeller(1.0, 1.0).label(env, info["valid_actions"]))
+        np.testing.assert_array_equal(labels[0][perm], labels[1])
