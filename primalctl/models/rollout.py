@@ -20,7 +20,7 @@ from primalctl.core.env import MAPFEnv
 from primalctl.expert import solve
 from primalctl.models.actor import State, TeamActor
 from primalctl.models.config import TrainConfig
-from primalctl.models.prediction import to_tensors
+from primalctl.models.prediction import select_actions, to_tensors
 from primalctl.models.worlds import WorldSource, paths_to_actions
 
 
@@ -211,8 +211,8 @@ class Collector:
                     continue
                 actions = step.actions[lo:hi]
                 if slot.greedy:
-                    logits = step.out.logits[lo:hi].float().cpu().numpy()
-                    actions = np.where(step.valid[lo:hi], logits, -np.inf).argmax(axis=1)
+                    valid = torch.from_numpy(step.valid[lo:hi]).to(step.out.logits.device)
+                    actions = select_actions(step.out.logits[lo:hi].float(), valid, True, None).cpu().numpy()
             else:
                 actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]
             _, _, term, trunc, info = slot.env.step(actions)
