@@ -80,8 +80,5 @@ class TeamActor:
             out = self.net(v, g, state)
         logits = out.logits.float()
         mask = torch.from_numpy(valid).to(self.device) if valid_only else torch.ones_like(logits, dtype=torch.bool)
-        if sample:
-            actions = select_actions(logits, mask, greedy=False, generator=self.generator)
-        else:
-            actions = logits.masked_fill(~mask, float("-inf")).argmax(dim=1)
+        actions = select_actions(logits, mask, greedy=not sample, generator=self.generator)
         return Step(view, goal, valid, actions.cpu().numpy(), out)
