@@ -7,19 +7,29 @@ from typing import Annotated
 
 import typer
 
-from primalctl.commands._common import console, progress_bar, reports_errors
+from primalctl.commands._common import console, err_console, progress_bar, reports_errors
 
 
-def _run(spec, policy):
-    from primalctl.evaluation.pipeline import collect, run_baseline, run_policy
+def _run(spec, policy, out: Path):
+    """The evaluation, cell by cell, resumable from OUT/.partial; a line per finished cell of a multi-cell run."""
+    from primalctl.evaluation.journal import Journal
+    from primalctl.evaluation.pipeline import evaluate, resumable_cells, run_fingerprint
+    from primalctl.evaluation.report import cell_line
 
-    with progress_bar("evaluating episodes", spec.episodes) as advance:
-        records = run_policy(spec, policy, advance)
-    baseline = None
-    if spec.baseline is not None:
-        with progress_bar(f"baseline {spec.baseline.name}", spec.episodes) as advance:
-            baseline = run_baseline(spec, advance)
-    return collect(spec, records, baseline)
+    journal = Journal(out, run_fingerprint(spec))
+    ready = resumable_cells(spec, journal)
+    if ready:
+        console.print(f"resuming: {ready} of {len(spec.cells)} cells were finished by an earlier run of this "
+                      f"evaluation ({journal.folder}); they are loaded, not run again")
+
+    def on_cell(i: int, result, loaded: bool) -> None:
+        if len(spec.cells) > 1:
+            err_console.print(cell_line(i, len(spec.cells), result, loaded))
+
+    what = "evaluating episodes" + (f" and the {spec.baseline.name} baseline" if spec.baseline else "")
+    with progress_bar(what, spec.work) as advance:
+        result = evaluate(spec, policy, advance, journal, on_cell)
+    return result, journal
 
 
 def _write_outputs(result, out: Path, policy_name: str, save_paths: Path | None, animate: int) -> list[Path]:
@@ -78,7 +88,8 @@ def eval_cmd(
     """Evaluate a policy: success, episode length, sum of costs and more per cell of worlds.
 
     Writes a table, DIR/results.json (a list of cells), results.csv, episodes.csv and plots (success.png,
-    episode_length.png); PRIMAL's published success appears beside the cells it covers.
+    episode_length.png); PRIMAL's published success appears beside the cells it covers. Each finished cell
+    is kept in DIR/.partial until the end: rerun a killed evaluation with the same command to resume it.
     """
     from primalctl.evaluation.baseline import BaselineSpec
     from primalctl.evaluation.pipeline import EvalSpec
@@ -95,7 +106,8 @@ def eval_cmd(
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None
     keep = -1 if save_paths is not None else animate
     spec = EvalSpec(factory, built.name, cells, pred_step if policy == "model" else 0, workers, keep, base)
-    result = _run(spec, built)
+    result, journal = _run(spec, built, out)
     console.print(results_table(result, f"primalctl eval: {built.name}"))
     for path in _write_outputs(result, out, built.name, save_paths, animate):
         console.print(f"wrote {path}")
+    journal.clear()

@@ -1,7 +1,8 @@
 """Many episodes, in this process or over ``workers`` spawned processes, results in job order.
 
 Each worker builds its own policy once, from the picklable ``PolicyFactory``, on its first job ('spawn'
-context: no state is inherited, which is safe with threads and GPU libraries in the parent). An error in a
+context: no state is inherited, which is safe with threads and GPU libraries in the parent); a
+``JobRunner`` keeps its workers from one batch of jobs (a cell) to the next. An error in a
 worker (a ``PrimalError`` such as an unreadable checkpoint) reaches the caller unchanged.
 """
 
@@ -46,24 +47,53 @@ def _portable(job: Job) -> Job:
     return Job(World(w.obstacles, w.starts, w.goals, name=w.name), job.max_steps, job.pred_steps, job.keep_paths)
 
 
-def run_jobs(factory: PolicyFactory, jobs: Sequence[Job], workers: int = 1, progress: Progress | None = None,
-             policy: BatchPolicy | None = None) -> list[EpisodeRecord]:
-    """Run every job; ``policy``: an already built policy for the serial case (saves building it twice)."""
-    if workers <= 1 or len(jobs) <= 1:
-        return _serial(policy or factory(), jobs, progress)
-    results: list[EpisodeRecord | None] = [None] * len(jobs)
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context) as pool:
-        futures = {pool.submit(_worker_job, factory, _portable(job)): i for i, job in enumerate(jobs)}
+class JobRunner:
+    """Runs batches of jobs: serially with one policy, or on ``workers`` spawned processes that stay up from
+    one batch to the next (each builds its policy once). Use as a context manager; ``policy``: an already
+    built policy for the serial case (saves building it twice)."""
+
+    def __init__(self, factory: PolicyFactory, workers: int = 1, policy: BatchPolicy | None = None) -> None:
+        self.factory, self.workers, self._policy = factory, workers, policy
+        self._pool: ProcessPoolExecutor | None = None
+
+    def __enter__(self) -> JobRunner:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+    def run(self, jobs: Sequence[Job], progress: Progress | None = None) -> list[EpisodeRecord]:
+        """Every job's record, in job order; ``progress(done)`` after each."""
+        if self.workers <= 1 or len(jobs) <= 1:
+            if self._policy is None:
+                self._policy = self.factory()
+            return _serial(self._policy, jobs, progress)
+        if self._pool is None:
+            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"))
+        results: list[EpisodeRecord | None] = [None] * len(jobs)
+        futures = {self._pool.submit(_worker_job, self.factory, _portable(job)): i for i, job in enumerate(jobs)}
         try:
             for done, future in enumerate(as_completed(futures), start=1):
                 results[futures[future]] = future.result()
                 if progress:
                     progress(done)
         except BaseException:
-            pool.shutdown(wait=True, cancel_futures=True)
+            for future in futures:
+                future.cancel()
             raise
-    return results  # type: ignore[return-value]
+        return results  # type: ignore[return-value]
+
+
+def run_jobs(factory: PolicyFactory, jobs: Sequence[Job], workers: int = 1, progress: Progress | None = None,
+             policy: BatchPolicy | None = None) -> list[EpisodeRecord]:
+    """Run every job once (``JobRunner`` for one batch)."""
+    with JobRunner(factory, workers, policy) as runner:
+        return runner.run(jobs, progress)
 
 
 def _serial(policy: BatchPolicy, jobs: Sequence[Job], progress: Progress | None) -> list[EpisodeRecord]:

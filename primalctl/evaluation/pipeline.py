@@ -1,15 +1,18 @@
 """The whole evaluation behind ``primalctl eval``: episodes of a policy over cells, the optional baseline,
-published rates, and per-cell results ready for the reports."""
+published rates, and per-cell results ready for the reports. Cells run one after the other, each saved
+to an optional ``journal`` as it finishes, so a killed run resumes."""
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from primalctl.evaluation.baseline import BaselineSpec, solve_worlds
 from primalctl.evaluation.cells import Cell, CellWorlds
+from primalctl.evaluation.journal import Journal
 from primalctl.evaluation.metrics import EpisodeMetrics, aggregate, episode_metrics, solution_metrics
-from primalctl.evaluation.parallel import Job, run_jobs
+from primalctl.evaluation.parallel import Job, JobRunner
 from primalctl.evaluation.policy import BatchPolicy, PolicyFactory
 from primalctl.evaluation.published import published_success
 from primalctl.evaluation.runner import EpisodeRecord
@@ -33,6 +36,11 @@ class EvalSpec:
     @property
     def episodes(self) -> int:
         return sum(len(c.worlds) for c in self.cells)
+
+    @property
+    def work(self) -> int:
+        """Progress units: each episode, and each baseline search."""
+        return self.episodes * (2 if self.baseline is not None else 1)
 
 
 @dataclass
@@ -72,50 +80,78 @@ class EvalResult:
         return [c.row() for c in self.cells]
 
 
-def _jobs(spec: EvalSpec) -> list[Job]:
-    jobs = []
+CellDone = Callable[[int, "CellResult", bool], None]  # (cell index, its result, loaded from the journal)
+
+
+def _cell_jobs(spec: EvalSpec) -> list[list[Job]]:
+    """Each cell's jobs; the first ``keep_paths`` episodes over all cells keep their trajectories."""
+    out, n = [], 0
     for cw in spec.cells:
+        jobs = []
         for world in cw.worlds:
-            keep = spec.keep_paths < 0 or len(jobs) < spec.keep_paths
-            jobs.append(Job(world, cw.cell.max_steps, spec.pred_steps, keep))
-    return jobs
-
-
-def _split(items: list, cells: list[CellWorlds]) -> list[list]:
-    out, start = [], 0
-    for cw in cells:
-        out.append(items[start:start + len(cw.worlds)])
-        start += len(cw.worlds)
+            jobs.append(Job(world, cw.cell.max_steps, spec.pred_steps, spec.keep_paths < 0 or n < spec.keep_paths))
+            n += 1
+        out.append(jobs)
     return out
 
 
-def run_policy(spec: EvalSpec, policy: BatchPolicy | None = None, progress: Progress | None = None
-               ) -> list[EpisodeRecord]:
-    """Every cell's episodes of the policy, in order; ``policy``: prebuilt, for serial use."""
-    return run_jobs(spec.factory, _jobs(spec), spec.workers, progress, policy)
+def run_fingerprint(spec: EvalSpec) -> dict:
+    """What every cell of this evaluation shares (the journal's key of a cell adds the cell itself)."""
+    base = None if spec.baseline is None else dataclasses.asdict(spec.baseline)
+    return {"policy": spec.factory.fingerprint(), "name": spec.policy_name, "pred_steps": spec.pred_steps,
+            "baseline": base}
 
 
-def run_baseline(spec: EvalSpec, progress: Progress | None = None) -> list[EpisodeMetrics] | None:
-    """The baseline's metrics on every cell's worlds, in order (None without a baseline)."""
+def _cell_key(journal: Journal, cw: CellWorlds, jobs: list[Job]) -> str:
+    return journal.key(cw.cell.describe(), cw.worlds, [j.keep_paths for j in jobs])
+
+
+def resumable_cells(spec: EvalSpec, journal: Journal) -> int:
+    """How many of the cells the journal already holds."""
+    return sum(journal.has(_cell_key(journal, cw, jobs)) for cw, jobs in zip(spec.cells, _cell_jobs(spec),
+                                                                             strict=True))
+
+
+def _baseline(spec: EvalSpec, cw: CellWorlds, progress: Progress | None) -> list[EpisodeMetrics] | None:
     if spec.baseline is None:
         return None
-    worlds = [w for cw in spec.cells for w in cw.worlds]
-    limits = [cw.cell.max_steps for cw in spec.cells for _ in cw.worlds]
-    sols = solve_worlds(spec.baseline, worlds, spec.workers, progress)
-    return [solution_metrics(w, s, m) for w, s, m in zip(worlds, sols, limits, strict=True)]
+    sols = solve_worlds(spec.baseline, cw.worlds, spec.workers, progress)
+    return [solution_metrics(w, s, cw.cell.max_steps) for w, s in zip(cw.worlds, sols, strict=True)]
 
 
-def collect(spec: EvalSpec, records: list[EpisodeRecord], baseline: list[EpisodeMetrics] | None) -> EvalResult:
-    """Per-cell results from the episodes (and the baseline's metrics)."""
-    per_cell = _split(records, spec.cells)
-    base_per_cell = _split(baseline, spec.cells) if baseline is not None else [None] * len(spec.cells)
+def evaluate(spec: EvalSpec, policy: BatchPolicy | None = None, progress: Progress | None = None,
+             journal: Journal | None = None, on_cell: CellDone | None = None) -> EvalResult:
+    """Cell by cell: the policy's episodes, then the baseline on the same worlds. ``policy``: prebuilt, for
+    serial use; ``progress(done)`` counts units of ``spec.work``; with a ``journal`` each finished cell is
+    saved and cells already saved are loaded instead of run; ``on_cell`` hears of each finished cell."""
+    cells: list[CellResult] = []
+    records: list[EpisodeRecord] = []
+    done = 0
+
+    def advance(k: int) -> None:
+        if progress:
+            progress(done + k)
+
     name = spec.baseline.name if spec.baseline else None
-    results = [CellResult(cw.cell, spec.policy_name, [episode_metrics(r) for r in recs], name, base,
-                          published_success(cw.cell))
-               for cw, recs, base in zip(spec.cells, per_cell, base_per_cell, strict=True)]
-    return EvalResult(results, records)
-
-
-def evaluate(spec: EvalSpec, policy: BatchPolicy | None = None) -> EvalResult:
-    """The whole evaluation (policy, then baseline), without progress reports."""
-    return collect(spec, run_policy(spec, policy), run_baseline(spec))
+    with JobRunner(spec.factory, spec.workers, policy) as runner:
+        for i, (cw, jobs) in enumerate(zip(spec.cells, _cell_jobs(spec), strict=True)):
+            key = _cell_key(journal, cw, jobs) if journal else ""
+            saved = journal.load(key, cw.worlds) if journal else None
+            if saved is None:
+                recs = runner.run(jobs, advance)
+                done += len(jobs)
+                base = _baseline(spec, cw, advance)
+                done += len(jobs) if base is not None else 0
+                if journal:
+                    journal.save(key, recs, base)
+            else:
+                recs, base = saved
+                done += len(jobs) * (2 if base is not None else 1)
+                advance(0)
+            result = CellResult(cw.cell, spec.policy_name, [episode_metrics(r) for r in recs], name, base,
+                                published_success(cw.cell))
+            cells.append(result)
+            records += recs
+            if on_cell:
+                on_cell(i, result, saved is not None)
+    return EvalResult(cells, records)

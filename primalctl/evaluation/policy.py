@@ -25,6 +25,7 @@ from primalctl.core.grid import action_deltas
 from primalctl.core.world import World
 from primalctl.errors import PrimalError
 from primalctl.evaluation.errors import EvaluationError
+from primalctl.shipped import shipped_model_path
 
 
 @runtime_checkable
@@ -114,6 +115,19 @@ class PolicyFactory:
 
     def __call__(self) -> BatchPolicy:
         return self.fn(**self.kwargs)
+
+    def fingerprint(self) -> dict:
+        """What decides this policy's actions: its function, its options, and for a model the checkpoint's
+        (or the shipped model's) content hash (for ``journal``: a resumed evaluation must be the same one)."""
+        from primalctl.evaluation.journal import file_digest
+
+        kwargs = dict(self.kwargs)
+        if self.fn is model_policy:
+            path = kwargs.get("checkpoint")
+            if path is None:
+                path = shipped_model_path(kwargs["dim"], kwargs["pred_step"])
+            kwargs["checkpoint"] = file_digest(Path(path)) if Path(path).is_file() else str(path)
+        return {"fn": f"{self.fn.__module__}.{self.fn.__qualname__}", "kwargs": kwargs}
 
 
 def shortest_path_policy() -> BatchPolicy:

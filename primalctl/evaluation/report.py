@@ -13,7 +13,7 @@ from rich.table import Table
 
 from primalctl.core.pathsfile import write_episodes
 from primalctl.evaluation.errors import EvaluationError
-from primalctl.evaluation.pipeline import EvalResult
+from primalctl.evaluation.pipeline import CellResult, EvalResult
 
 
 def _pct(value: float | None) -> str:
@@ -48,6 +48,18 @@ def results_table(result: EvalResult, title: str = "primalctl eval") -> Table:
             row.append(_pct(c.published))
         table.add_row(*row)
     return table
+
+
+def cell_line(index: int, total: int, c: CellResult, loaded: bool = False) -> str:
+    """One line for a finished cell: its world, success, the baseline's and PRIMAL's published success."""
+    s = c.summary
+    parts = [f"cell {index + 1}/{total} {c.cell.label()}: success {_pct(s['success_rate'])}",
+             f"on goal {_pct(s['mean_on_goal_fraction'])}"]
+    if c.baseline_summary:
+        parts.append(f"{c.baseline_name} {_pct(c.baseline_summary['success_rate'])}")
+    if c.published is not None:
+        parts.append(f"PRIMAL published {_pct(c.published)}")
+    return ", ".join(parts) + (" (from the earlier run)" if loaded else "")
 
 
 def _clean(value):

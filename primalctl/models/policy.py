@@ -8,7 +8,6 @@ Greedy actions by default (over all actions: an invalid choice is the evaluation
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -22,10 +21,7 @@ from primalctl.models.checkpoint import CheckpointError, network_from, read_chec
 from primalctl.models.config import TrainConfig
 from primalctl.models.network import PrimalNet
 from primalctl.models.trainer import pick_device
-
-
-def shipped_model_path(dim: int, pred_step: int) -> Path:
-    return Path(str(resources.files("primalctl.models") / "shipped" / f"primal-{dim}d-pred{pred_step}.pt"))
+from primalctl.shipped import shipped_model_path
 
 
 class ModelPolicy:

@@ -242,7 +242,7 @@ def test_dagger_greedy_episodes_act_by_argmax_over_valid_actions(tmp_path):
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("pred", [0, 2])
 def test_shipped_models_are_small_inference_only_and_match_their_names(dim, pred):
-    from primalctl.models.policy import shipped_model_path
+    from primalctl.shipped import shipped_model_path
 
     path = shipped_model_path(dim, pred)
     assert path.stat().st_size <= 5 * 2**20

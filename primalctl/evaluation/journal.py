@@ -1,0 +1,122 @@
+"""Finished cells of an evaluation, kept on disk so that a killed ``primalctl eval`` resumes where it stopped.
+
+Each finished cell goes to ``OUT/.partial/<key>.npz`` (written to a temporary file, then renamed, so a kill
+never leaves half a cell). The key hashes everything that decides the cell's results: the policy (its
+kind and options, and the bytes of its checkpoint or of the shipped model), the cell's description and
+every world of it (obstacles, starts, goals), the step limit, the prediction steps, which episodes keep
+their trajectories, and the baseline's settings. Rerunning the same command loads the cells whose key
+matches and runs only the others; change anything and the affected cells run again. The folder is removed
+once every output of the run is written, so a finished evaluation leaves only its results.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+import shutil
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from primalctl.core.world import World
+from primalctl.evaluation.metrics import EpisodeMetrics
+from primalctl.evaluation.runner import EpisodeRecord
+
+PARTIAL = ".partial"
+_SCALARS = ("success", "steps", "sum_of_costs", "makespan", "on_goal_fraction", "collisions", "invalid_actions")
+
+
+def _feed(h: Any, value: Any) -> None:
+    """Hash a value of plain data (dicts, sequences, arrays, numbers, strings, paths) unambiguously."""
+    if isinstance(value, dict):
+        h.update(b"{")
+        for k in sorted(value):
+            _feed(h, str(k))
+            _feed(h, value[k])
+        h.update(b"}")
+    elif isinstance(value, (list, tuple)):
+        h.update(b"[")
+        for v in value:
+            _feed(h, v)
+        h.update(b"]")
+    elif isinstance(value, np.ndarray):
+        h.update(f"a{value.dtype.str}{value.shape}".encode())
+        h.update(np.ascontiguousarray(value).tobytes())
+    else:
+        h.update(f"{type(value).__name__}:{value!r};".encode())
+
+
+def file_digest(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def world_identity(world: World) -> list:
+    return [world.obstacles, world.starts, world.goals]
+
+
+class Journal:
+    """The finished cells of one evaluation under ``out/.partial``; ``run`` is the fingerprint of what is
+    shared by every cell (policy, prediction steps, baseline)."""
+
+    def __init__(self, out: Path, run: Any) -> None:
+        self.folder = out / PARTIAL
+        self._run = run
+
+    def key(self, cell: dict, worlds: Sequence[World], keeps: Sequence[bool]) -> str:
+        h = hashlib.sha256()
+        _feed(h, [self._run, cell, [world_identity(w) for w in worlds], list(keeps)])
+        return h.hexdigest()[:32]
+
+    def _path(self, key: str) -> Path:
+        return self.folder / f"{key}.npz"
+
+    def has(self, key: str) -> bool:
+        return self._path(key).is_file()
+
+    def save(self, key: str, records: Sequence[EpisodeRecord], baseline: Sequence[EpisodeMetrics] | None) -> None:
+        meta = {"key": key, "records": [{k: getattr(r, k) for k in _SCALARS} | {"max_steps": r.max_steps}
+                                        for r in records],
+                "baseline": None if baseline is None else [dataclasses.asdict(m) for m in baseline]}
+        arrays = {"meta": np.array(json.dumps(meta))}
+        for i, r in enumerate(records):
+            arrays[f"times_{i}"] = r.step_times
+            if r.paths is not None:
+                arrays[f"paths_{i}"] = r.paths
+        self.folder.mkdir(parents=True, exist_ok=True)
+        path = self._path(key)
+        tmp = path.with_name(f".{key}.{os.getpid()}.tmp.npz")
+        try:
+            np.savez(tmp, **arrays)
+            os.replace(tmp, path)
+        finally:
+            tmp.unlink(missing_ok=True)
+
+    def load(self, key: str, worlds: Sequence[World]
+             ) -> tuple[list[EpisodeRecord], list[EpisodeMetrics] | None] | None:
+        """The cell's records and baseline metrics, or None when it is not here (or unreadable: run again)."""
+        path = self._path(key)
+        if not path.is_file():
+            return None
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                meta = json.loads(str(z["meta"]))
+                if meta["key"] != key or len(meta["records"]) != len(worlds):
+                    return None
+                records = [EpisodeRecord(world=w, step_times=z[f"times_{i}"],
+                                         paths=z[f"paths_{i}"] if f"paths_{i}" in z.files else None, **r)
+                           for i, (w, r) in enumerate(zip(worlds, meta["records"], strict=True))]
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+        baseline = None if meta["baseline"] is None else [EpisodeMetrics(**m) for m in meta["baseline"]]
+        return records, baseline
+
+    def clear(self) -> None:
+        shutil.rmtree(self.folder, ignore_errors=True)

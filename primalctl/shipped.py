@@ -1,0 +1,11 @@
+"""Where the shipped models live (``primalctl/models/shipped/primal-<dim>d-pred<N>.pt``), without importing torch."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+SHIPPED_DIR = Path(__file__).resolve().parent / "models" / "shipped"
+
+
+def shipped_model_path(dim: int, pred_step: int) -> Path:
+    return SHIPPED_DIR / f"primal-{dim}d-pred{pred_step}.pt"

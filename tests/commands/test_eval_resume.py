@@ -1,0 +1,88 @@
+"""A killed `primalctl eval` resumes: finished cells are loaded from OUT/.partial, the rest run, and the results
+equal an uninterrupted run's; anything that changes a cell's results makes it run again."""
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from primalctl.cli import app
+from primalctl.core.paths import validate_paths
+from primalctl.core.pathsfile import count_episodes, read_episode
+from primalctl.evaluation import report
+
+runner = CliRunner()
+SUITE = ["--suite", "primal", "--suite-max-size", "10", "--suite-max-agents", "8", "--episodes", "2"]
+KEYS = ("size", "density", "agents", "episodes", "success_rate", "mean_episode_length", "mean_sum_of_costs",
+        "mean_on_goal_fraction", "baseline_success_rate", "baseline_mean_sum_of_costs")
+
+
+def run_eval(out, *extra):
+    return runner.invoke(app, ["eval", "--policy", "shortest-path", *SUITE, "--out", str(out), *map(str, extra)])
+
+
+def cells(out):
+    return [{k: c.get(k) for k in KEYS} for c in json.loads((out / "results.json").read_text())]
+
+
+def kill_after(monkeypatch, finished):
+    """Interrupt the run (as Ctrl-C would) once ``finished`` cells are done and saved."""
+    real, seen = report.cell_line, []
+
+    def line(i, total, result, loaded=False):
+        seen.append(loaded)
+        if len(seen) == finished:
+            raise KeyboardInterrupt
+        return real(i, total, result, loaded)
+
+    monkeypatch.setattr(report, "cell_line", line)
+    return seen
+
+
+@pytest.mark.parametrize("extra", [(), ("--baseline", "odrm", "--baseline-time-limit", "2")])
+def test_killed_suite_resumes_with_the_same_results(tmp_path, monkeypatch, extra):
+    ok_out, out = tmp_path / "whole", tmp_path / "killed"
+    res = run_eval(ok_out, *extra)
+    assert res.exit_code == 0, res.output
+    assert not (ok_out / ".partial").exists()
+    with monkeypatch.context() as m:
+        kill_after(m, 3)
+        res = run_eval(out, *extra)
+    assert res.exit_code == 130 and "interrupted" in res.output
+    assert not (out / "results.json").exists()  # no half-written results
+    assert len(list((out / ".partial").glob("*.npz"))) == 3
+    seen = kill_after(monkeypatch, 0)  # never interrupts: records which cells were loaded
+    res = run_eval(out, *extra)
+    assert res.exit_code == 0, res.output
+    assert "resuming: 3 of 8 cells" in res.output
+    assert seen == [True] * 3 + [False] * 5
+    assert cells(out) == cells(ok_out)
+    assert not (out / ".partial").exists()
+
+
+def test_a_changed_setting_runs_the_cells_again(tmp_path, monkeypatch):
+    out = tmp_path / "e"
+    with monkeypatch.context() as m:
+        kill_after(m, 2)
+        assert run_eval(out).exit_code == 130
+    seen = kill_after(monkeypatch, 0)
+    res = run_eval(out, "--seed", "7")  # other worlds: nothing to resume
+    assert res.exit_code == 0, res.output
+    assert "resuming" not in res.output and seen == [False] * 8
+
+
+def test_resumed_cells_keep_their_saved_paths(tmp_path, monkeypatch):
+    out, paths = tmp_path / "e", tmp_path / "paths.h5"
+    with monkeypatch.context() as m:
+        kill_after(m, 4)
+        assert run_eval(out, "--save-paths", paths).exit_code == 130
+    assert not paths.exists()
+    seen = kill_after(monkeypatch, 0)
+    res = run_eval(out, "--save-paths", paths)
+    assert res.exit_code == 0, res.output
+    assert seen[:4] == [True] * 4
+    assert count_episodes(paths) == 16
+    for i in range(16):
+        ep = read_episode(paths, i)
+        check = validate_paths(ep.world, ep.paths, require_goals=ep.attrs["success"])
+        assert check.valid, check.problem
