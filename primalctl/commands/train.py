@@ -45,6 +45,29 @@ def _view(row: dict) -> Table:
     return t
 
 
+LOG_EVERY_S = 60.0
+
+
+def _line(row: dict) -> str:
+    fmt = lambda v, spec: "-" if v != v else format(v, spec)  # noqa: E731  (nan -> "-")
+    return (f"{row['elapsed_s']:.0f} s: update {row['update']}, {row['episodes']} episodes, "
+            f"{row['samples']:,} agent-steps ({row['samples_per_s']:,.0f}/s), "
+            f"success {fmt(row['success_rate'], '.0%')}, imitation loss {fmt(row['loss_imitation'], '.3f')}, "
+            f"reward {fmt(row['rl_reward'], '.2f')}")
+
+
+def _log_lines(every_s: float):
+    """An on_update that prints ``_line`` for the first update and then at most once per ``every_s``."""
+    last = [-every_s]
+
+    def on_update(row: dict) -> None:
+        if row["elapsed_s"] - last[0] >= every_s:
+            last[0] = row["elapsed_s"]
+            console.print(_line(row), highlight=False, soft_wrap=True)
+
+    return on_update
+
+
 @reports_errors
 def train(
     dim: Annotated[int | None, typer.Option(help="2 or 3.")] = None,
@@ -89,8 +112,11 @@ def train(
     c = trainer.cfg
     console.print(f"training {'PRIMALc' if c.pred_step else 'PRIMAL'} {c.dim}D, pred_step {c.pred_step}, "
                   f"preset {c.model.preset}, {c.workers} workers, device {trainer.device}; run folder {run_dir}/")
-    with Live(console=console, auto_refresh=False, transient=False) as live:
-        state = trainer.train(budget, on_update=lambda row: live.update(_view(row), refresh=True))
+    if console.is_terminal:
+        with Live(console=console, auto_refresh=False, transient=False) as live:
+            state = trainer.train(budget, on_update=lambda row: live.update(_view(row), refresh=True))
+    else:  # a log file: a plain line a minute instead of a live table nobody sees
+        state = trainer.train(budget, on_update=_log_lines(LOG_EVERY_S))
     verb = "interrupted" if state.interrupted else "finished"
     console.print(f"{verb}: {state.counters['episodes']} episodes, {state.counters['samples']:,} agent-steps; "
                   f"checkpoint {run_dir / 'checkpoint.pt'}, curves {run_dir / 'curves.png'}")

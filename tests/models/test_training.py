@@ -88,6 +88,7 @@ def test_train_cli_writes_a_loadable_checkpoint_logs_and_curves(tmp_path):
                               "--steps", "30", "--device", "cpu"])
     assert res.exit_code == 0, res.output
     assert "finished" in res.output
+    assert "s: update 1, " in res.output and "agent-steps (" in res.output  # the log line (no terminal here)
     policy = load_policy(out / "checkpoint.pt", dim=3, pred_step=1, device="cpu")
     assert policy.spec.dim == 3 and policy.spec.pred_steps == 1
     assert (out / "curves.png").stat().st_size > 0 and (out / "metrics.csv").exists()
