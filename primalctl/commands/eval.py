@@ -24,7 +24,7 @@ def _run(spec, policy, out: Path):
 
     def on_cell(i: int, result, loaded: bool) -> None:
         if len(spec.cells) > 1:
-            err_console.print(cell_line(i, len(spec.cells), result, loaded))
+            err_console.print(cell_line(i, len(spec.cells), result, loaded), highlight=False, soft_wrap=True)
 
     what = "evaluating episodes" + (f" and the {spec.baseline.name} baseline" if spec.baseline else "")
     with progress_bar(what, spec.work) as advance:
