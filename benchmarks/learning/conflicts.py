@@ -1,12 +1,13 @@
 """Who should yield? The greedy 2D PRIMAL model's same-cell conflicts, and what the expert says about them.
 
 Runs a model greedily (as `primalctl eval` does) on the learning check's 100 worlds (10x10, 10%, 4 agents,
-seed 12345). At every step where two agents choose the same cell, it asks ODrM* (inflation 1: optimal sum
-of costs) for the team's best next move from there, and, when the expert lets exactly one of the two take
-the cell, it prices the other choice: that one waits and the other takes the cell, the rest as planned
-(sum of costs of the whole plan from this state, searched again from the state that move leads to).
-It prints, split by whether the expert gives the cell to the agent first in row-major order, how often
-its choice is strictly cheaper and how often it is a tie, and the conflict steps per episode outcome.
+seed 12345). For every pair of agents that choose the same cell at a step (a conflict), it asks ODrM*
+(inflation 1: optimal sum of costs) for the team's best next move from there, and, when the expert lets
+exactly one of the two take the cell, it prices the other choice: that one waits and the other takes the
+cell, the rest as planned (sum of costs of the whole plan from this state, searched again from the state
+that move leads to). It prints, split by whether the expert gives the cell to the agent first in
+row-major order, how often its choice is strictly cheaper and how often it is a tie, and the conflicts
+per episode outcome.
 Usage: python benchmarks/learning/conflicts.py [CHECKPOINT]  (default: the shipped model)
 """
 
@@ -91,7 +92,7 @@ def main() -> None:
         outcome = "success" if success else "failure"
         episodes[outcome] += 1
         per_outcome[outcome] += conflicts
-    print(f"episodes: {dict(episodes)}; same-cell conflict steps: {dict(per_outcome)}")
+    print(f"episodes: {dict(episodes)}; same-cell conflicts (agent pairs x steps): {dict(per_outcome)}")
     for verdict, n in verdicts.most_common():
         print(f"  {verdict}: {n}")
 

@@ -3,10 +3,11 @@
 Usage: python benchmarks/suite/table.py RESULTS.json [RESULTS.json ...] [--baseline RESULTS.json ...]
 
 Cells are matched on (dim, size, density, agents); a later file's cell replaces an earlier one's. The
-ODrM* column comes from the cells' own baseline or, with --baseline, from other runs on the same
-instances (same --seed and --episodes: the worlds are the same). Below the table it counts the target
-cells of issue 5 (side 20 or 40, density up to 0.2, teams up to 64) where the policy's success is at or
-above PRIMAL's published rate, so the docs quote a computed count, not a hand count.
+baseline column comes from the cells' own baseline or, with --baseline, from other runs on the same
+instances (same --seed and --episodes give the same worlds; not checked here, so keep them equal).
+Below the table it counts the target cells of issue 5 (side 20 or 40, density up to 0.2, teams up to
+64) where the policy's success is at or above PRIMAL's published rate, so the docs quote a computed
+count, not a hand count.
 """
 
 import argparse
@@ -30,9 +31,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", nargs="+", type=Path)
     ap.add_argument("--baseline", nargs="*", type=Path, default=[])
+    ap.add_argument("--baseline-label", default="ODrM*", help="the baseline column's title (say its settings)")
     args = ap.parse_args()
     pol, base = cells(args.results), cells(args.baseline)
-    print("| side | density | agents | episodes | success | PRIMAL (published) | ODrM* (1 s, inflation 2) "
+    dims = {key[0] for key in pol}
+    if len(dims) > 1:
+        raise SystemExit(f"the results mix dimensions {sorted(dims)}; make one table per dimension")
+    print(f"| side | density | agents | episodes | success | PRIMAL (published) | {args.baseline_label} "
           "| agents on goal | episode length |")
     print("|---|---|---|---|---|---|---|---|---|")
     met = target = 0

@@ -1,12 +1,15 @@
 """Finished cells of an evaluation, kept on disk so that a killed ``primalctl eval`` resumes where it stopped.
 
-Each finished cell goes to ``OUT/.partial/<key>.npz`` (written to a temporary file, then renamed, so a kill
-never leaves half a cell). The key hashes everything that decides the cell's results: the policy (its
-kind and options, and the bytes of its checkpoint or of the shipped model), the cell's description and
-every world of it (obstacles, starts, goals), the step limit, the prediction steps, which episodes keep
-their trajectories, and the baseline's settings. Rerunning the same command loads the cells whose key
-matches and runs only the others; change anything and the affected cells run again. The folder is removed
-once every output of the run is written, so a finished evaluation leaves only its results.
+Each finished cell goes to ``OUT/.partial/<key>.npz`` (written to a temporary file, synced, then renamed,
+so a kill never leaves half a cell). The key hashes everything that decides the cell's results: the
+policy (its kind and options, and the bytes of its checkpoint or of the shipped model), the cell's
+description and every world of it (obstacles, starts, goals), the step limit, the prediction steps,
+which episodes keep their trajectories, the baseline's settings and primalctl's version. Rerunning the
+same command loads the cells whose key matches and runs only the others; change anything and the
+affected cells run again; a file that cannot be read is run again too. The folder is removed once every
+output of the run is written, so a finished evaluation leaves only its results. A sampled policy
+(``--sample``) draws from one random stream per process, so a resumed sampled run is as valid as an
+uninterrupted one but not identical to it.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from primalctl.evaluation.metrics import EpisodeMetrics
 from primalctl.evaluation.runner import EpisodeRecord
 
 PARTIAL = ".partial"
+SCHEMA = 1  # of the files below; part of every key
 _SCALARS = ("success", "steps", "sum_of_costs", "makespan", "on_goal_fraction", "collisions", "invalid_actions")
 
 
@@ -72,14 +76,11 @@ class Journal:
 
     def key(self, cell: dict, worlds: Sequence[World], keeps: Sequence[bool]) -> str:
         h = hashlib.sha256()
-        _feed(h, [self._run, cell, [world_identity(w) for w in worlds], list(keeps)])
+        _feed(h, [SCHEMA, self._run, cell, [world_identity(w) for w in worlds], list(keeps)])
         return h.hexdigest()[:32]
 
     def _path(self, key: str) -> Path:
         return self.folder / f"{key}.npz"
-
-    def has(self, key: str) -> bool:
-        return self._path(key).is_file()
 
     def save(self, key: str, records: Sequence[EpisodeRecord], baseline: Sequence[EpisodeMetrics] | None) -> None:
         meta = {"key": key, "records": [{k: getattr(r, k) for k in _SCALARS} | {"max_steps": r.max_steps}
@@ -94,7 +95,10 @@ class Journal:
         path = self._path(key)
         tmp = path.with_name(f".{key}.{os.getpid()}.tmp.npz")
         try:
-            np.savez(tmp, **arrays)
+            with open(tmp, "wb") as f:
+                np.savez(f, **arrays)
+                f.flush()
+                os.fsync(f.fileno())
             os.replace(tmp, path)
         finally:
             tmp.unlink(missing_ok=True)
@@ -113,9 +117,9 @@ class Journal:
                 records = [EpisodeRecord(world=w, step_times=z[f"times_{i}"],
                                          paths=z[f"paths_{i}"] if f"paths_{i}" in z.files else None, **r)
                            for i, (w, r) in enumerate(zip(worlds, meta["records"], strict=True))]
-        except (OSError, ValueError, KeyError, TypeError):
+            baseline = None if meta["baseline"] is None else [EpisodeMetrics(**m) for m in meta["baseline"]]
+        except Exception:  # empty, truncated or foreign file (numpy, zipfile, json errors): run the cell again
             return None
-        baseline = None if meta["baseline"] is None else [EpisodeMetrics(**m) for m in meta["baseline"]]
         return records, baseline
 
     def clear(self) -> None:

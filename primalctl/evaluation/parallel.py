@@ -69,7 +69,7 @@ class JobRunner:
 
     def run(self, jobs: Sequence[Job], progress: Progress | None = None) -> list[EpisodeRecord]:
         """Every job's record, in job order; ``progress(done)`` after each."""
-        if self.workers <= 1 or len(jobs) <= 1:
+        if self.workers <= 1:
             if self._policy is None:
                 self._policy = self.factory()
             return _serial(self._policy, jobs, progress)
@@ -91,8 +91,8 @@ class JobRunner:
 
 def run_jobs(factory: PolicyFactory, jobs: Sequence[Job], workers: int = 1, progress: Progress | None = None,
              policy: BatchPolicy | None = None) -> list[EpisodeRecord]:
-    """Run every job once (``JobRunner`` for one batch)."""
-    with JobRunner(factory, workers, policy) as runner:
+    """Run every job once (``JobRunner`` for one batch; a single job runs here, without a pool)."""
+    with JobRunner(factory, workers if len(jobs) > 1 else 1, policy) as runner:
         return runner.run(jobs, progress)
 
 

@@ -97,9 +97,11 @@ def _cell_jobs(spec: EvalSpec) -> list[list[Job]]:
 
 def run_fingerprint(spec: EvalSpec) -> dict:
     """What every cell of this evaluation shares (the journal's key of a cell adds the cell itself)."""
+    from primalctl import __version__
+
     base = None if spec.baseline is None else dataclasses.asdict(spec.baseline)
     return {"policy": spec.factory.fingerprint(), "name": spec.policy_name, "pred_steps": spec.pred_steps,
-            "baseline": base}
+            "baseline": base, "version": __version__}
 
 
 def _cell_key(journal: Journal, cw: CellWorlds, jobs: list[Job]) -> str:
@@ -107,9 +109,9 @@ def _cell_key(journal: Journal, cw: CellWorlds, jobs: list[Job]) -> str:
 
 
 def resumable_cells(spec: EvalSpec, journal: Journal) -> int:
-    """How many of the cells the journal already holds."""
-    return sum(journal.has(_cell_key(journal, cw, jobs)) for cw, jobs in zip(spec.cells, _cell_jobs(spec),
-                                                                             strict=True))
+    """How many of the cells the journal holds and can load."""
+    return sum(journal.load(_cell_key(journal, cw, jobs), cw.worlds) is not None
+               for cw, jobs in zip(spec.cells, _cell_jobs(spec), strict=True))
 
 
 def _baseline(spec: EvalSpec, cw: CellWorlds, progress: Progress | None) -> list[EpisodeMetrics] | None:

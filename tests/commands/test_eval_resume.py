@@ -86,3 +86,19 @@ def test_resumed_cells_keep_their_saved_paths(tmp_path, monkeypatch):
         ep = read_episode(paths, i)
         check = validate_paths(ep.world, ep.paths, require_goals=ep.attrs["success"])
         assert check.valid, check.problem
+
+
+def test_a_damaged_cell_file_is_run_again(tmp_path, monkeypatch):
+    whole, out = tmp_path / "whole", tmp_path / "e"
+    assert run_eval(whole).exit_code == 0
+    with monkeypatch.context() as m:
+        kill_after(m, 3)
+        assert run_eval(out).exit_code == 130
+    saved = sorted((out / ".partial").glob("*.npz"))
+    saved[0].write_bytes(b"")  # as a crash of the disk might leave it
+    saved[1].write_bytes(saved[1].read_bytes()[:100])  # truncated
+    seen = kill_after(monkeypatch, 0)
+    res = run_eval(out)
+    assert res.exit_code == 0, res.output
+    assert "resuming: 1 of 8 cells" in res.output and seen.count(True) == 1
+    assert cells(out) == cells(whole)
