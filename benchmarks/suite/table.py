@@ -52,8 +52,11 @@ def main() -> None:
         if c["size"] in (20, 40) and c["density"] <= 0.2 + 1e-9 and c["agents"] <= 64 and pub is not None:
             target += 1
             met += c["success_rate"] >= pub
-    print(f"\ntarget cells (side 20/40, density <= 0.2, teams <= 64) at or above PRIMAL's published success: "
-          f"{met} of {target}")
+    if target:
+        print(f"\ntarget cells (side 20/40, density <= 0.2, teams <= 64) at or above PRIMAL's published success: "
+              f"{met} of {target}")
+    else:
+        print("\nno target cells with a published rate here (PRIMAL published 2D only)")
 
 
 if __name__ == "__main__":
