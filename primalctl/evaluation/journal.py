@@ -6,8 +6,9 @@ policy (its kind and options, and the bytes of its checkpoint or of the shipped 
 description and every world of it (obstacles, starts, goals), the step limit, the prediction steps,
 which episodes keep their trajectories, the baseline's settings and primalctl's version. Rerunning the
 same command loads the cells whose key matches and runs only the others; change anything and the
-affected cells run again; a file that cannot be read is run again too. The folder is removed once every
-output of the run is written, so a finished evaluation leaves only its results. A sampled policy
+affected cells run again; a file that cannot be read is run again too. Once every output of the run is
+written its cells are removed, and the folder too unless it holds cells of another evaluation (a killed
+36-cell grid rerun as its first 16 cells keeps the other 20 for later). A sampled policy
 (``--sample``) draws from one random stream per process, so a resumed sampled run is as valid as an
 uninterrupted one but not identical to it.
 """
@@ -18,7 +19,6 @@ import dataclasses
 import hashlib
 import json
 import os
-import shutil
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -73,11 +73,14 @@ class Journal:
     def __init__(self, out: Path, run: Any) -> None:
         self.folder = out / PARTIAL
         self._run = run
+        self._keys: set[str] = set()  # the cells of this run, for ``clear``
 
     def key(self, cell: dict, worlds: Sequence[World], keeps: Sequence[bool]) -> str:
         h = hashlib.sha256()
         _feed(h, [SCHEMA, self._run, cell, [world_identity(w) for w in worlds], list(keeps)])
-        return h.hexdigest()[:32]
+        key = h.hexdigest()[:32]
+        self._keys.add(key)
+        return key
 
     def _path(self, key: str) -> Path:
         return self.folder / f"{key}.npz"
@@ -123,4 +126,10 @@ class Journal:
         return records, baseline
 
     def clear(self) -> None:
-        shutil.rmtree(self.folder, ignore_errors=True)
+        """Remove this run's cells; the folder goes too once no other run's cells are left in it."""
+        for key in self._keys:
+            self._path(key).unlink(missing_ok=True)
+        try:
+            self.folder.rmdir()
+        except OSError:  # missing, or cells of another evaluation (a bigger grid cut down, say) remain
+            pass

@@ -102,3 +102,18 @@ def test_a_damaged_cell_file_is_run_again(tmp_path, monkeypatch):
     assert res.exit_code == 0, res.output
     assert "resuming: 1 of 8 cells" in res.output and seen.count(True) == 1
     assert cells(out) == cells(whole)
+
+
+def test_a_cut_down_rerun_keeps_the_other_cells(tmp_path, monkeypatch):
+    out = tmp_path / "e"
+    with monkeypatch.context() as m:
+        kill_after(m, 6)  # cells 1-6: side 10 at densities 0, 0.1, 0.2 with 4 and 8 agents
+        assert run_eval(out).exit_code == 130
+    res = runner.invoke(app, ["eval", "--policy", "shortest-path", "--suite", "primal", "--suite-max-size", "10",
+                              "--suite-max-agents", "4", "--episodes", "2", "--out", str(out)])  # 4 agents only
+    assert res.exit_code == 0, res.output
+    assert "resuming: 3 of 4 cells" in res.output
+    assert len(list((out / ".partial").glob("*.npz"))) == 3  # the 8-agent cells wait for the full grid
+    seen = kill_after(monkeypatch, 0)
+    assert run_eval(out).exit_code == 0
+    assert seen.count(True) == 3 and not (out / ".partial").exists()
