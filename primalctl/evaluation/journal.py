@@ -18,13 +18,13 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import os
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from primalctl.core.npzfile import save_npz_atomic
 from primalctl.core.world import World
 from primalctl.evaluation.metrics import EpisodeMetrics
 from primalctl.evaluation.runner import EpisodeRecord
@@ -95,16 +95,7 @@ class Journal:
             if r.paths is not None:
                 arrays[f"paths_{i}"] = r.paths
         self.folder.mkdir(parents=True, exist_ok=True)
-        path = self._path(key)
-        tmp = path.with_name(f".{key}.{os.getpid()}.tmp.npz")
-        try:
-            with open(tmp, "wb") as f:
-                np.savez(f, **arrays)
-                f.flush()
-                os.fsync(f.fileno())
-            os.replace(tmp, path)
-        finally:
-            tmp.unlink(missing_ok=True)
+        save_npz_atomic(self._path(key), arrays)
 
     def load(self, key: str, worlds: Sequence[World]
              ) -> tuple[list[EpisodeRecord], list[EpisodeMetrics] | None] | None:

@@ -9,13 +9,13 @@ deletes them, so an entry is always in the journal, in the dataset, or in both, 
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from primalctl.core.dataset import DatasetWriter, key
+from primalctl.core.npzfile import save_npz_atomic
 
 
 class Journal:
@@ -25,16 +25,10 @@ class Journal:
 
     def write(self, index: int, paths: np.ndarray | None, attrs: dict[str, Any]) -> None:
         self.dir.mkdir(exist_ok=True)
-        final = self.dir / f"{key(index)}.npz"
-        tmp = self.dir / f".{key(index)}.{os.getpid()}.tmp.npz"
         arrays = {"meta": np.array(json.dumps(attrs))}
         if paths is not None:
             arrays["paths"] = paths
-        with open(tmp, "wb") as fh:
-            np.savez(fh, **arrays)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, final)
+        save_npz_atomic(self.dir / f"{key(index)}.npz", arrays)
 
     def entries(self) -> list[int]:
         if not self.dir.is_dir():
