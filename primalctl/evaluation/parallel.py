@@ -89,13 +89,6 @@ class JobRunner:
         return results  # type: ignore[return-value]
 
 
-def run_jobs(factory: PolicyFactory, jobs: Sequence[Job], workers: int = 1, progress: Progress | None = None,
-             policy: BatchPolicy | None = None) -> list[EpisodeRecord]:
-    """Run every job once (``JobRunner`` for one batch; a single job runs here, without a pool)."""
-    with JobRunner(factory, workers if len(jobs) > 1 else 1, policy) as runner:
-        return runner.run(jobs, progress)
-
-
 def _serial(policy: BatchPolicy, jobs: Sequence[Job], progress: Progress | None) -> list[EpisodeRecord]:
     results = []
     for done, job in enumerate(jobs, start=1):
