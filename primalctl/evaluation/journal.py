@@ -74,6 +74,7 @@ class Journal:
         self.folder = out / PARTIAL
         self._run = run
         self._keys: set[str] = set()  # the cells of this run, for ``clear``
+        self._ready: dict[str, tuple] = {}  # cells read by ``ready``, handed out by the next ``load``
 
     def key(self, cell: dict, worlds: Sequence[World], keeps: Sequence[bool]) -> str:
         h = hashlib.sha256()
@@ -97,9 +98,18 @@ class Journal:
         self.folder.mkdir(parents=True, exist_ok=True)
         save_npz_atomic(self._path(key), arrays)
 
+    def ready(self, key: str, worlds: Sequence[World]) -> bool:
+        """Whether the cell is here and readable; it is kept for the ``load`` that follows (read once)."""
+        entry = self.load(key, worlds)
+        if entry is not None:
+            self._ready[key] = entry
+        return entry is not None
+
     def load(self, key: str, worlds: Sequence[World]
              ) -> tuple[list[EpisodeRecord], list[EpisodeMetrics] | None] | None:
         """The cell's records and baseline metrics, or None when it is not here (or unreadable: run again)."""
+        if key in self._ready:
+            return self._ready.pop(key)
         path = self._path(key)
         if not path.is_file():
             return None

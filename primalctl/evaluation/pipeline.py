@@ -109,8 +109,8 @@ def _cell_key(journal: Journal, cw: CellWorlds, jobs: list[Job]) -> str:
 
 
 def resumable_cells(spec: EvalSpec, journal: Journal) -> int:
-    """How many of the cells the journal holds and can load."""
-    return sum(journal.load(_cell_key(journal, cw, jobs), cw.worlds) is not None
+    """How many of the cells the journal holds and can load (``evaluate`` then uses what was read here)."""
+    return sum(journal.ready(_cell_key(journal, cw, jobs), cw.worlds)
                for cw, jobs in zip(spec.cells, _cell_jobs(spec), strict=True))
 
 
