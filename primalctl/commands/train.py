@@ -29,15 +29,18 @@ def _config(config: Path | None, overrides: dict):
     return replace(load_config(TrainConfig, data))
 
 
+def _fmt(value: float, spec: str) -> str:
+    return "-" if value != value else format(value, spec)  # nan (nothing measured yet) -> "-"
+
+
 def _view(row: dict) -> Table:
     t = Table(title="primalctl train", show_header=False, min_width=60)
-    fmt = lambda v, spec: "-" if v != v else format(v, spec)  # noqa: E731  (nan -> "-")
     t.add_row("updates / episodes",
               f"{row['update']} / {row['episodes']} (RL {row['rl_episodes']}, IL {row['il_episodes']})")
     t.add_row("agent-steps", f"{row['samples']:,} ({row['samples_per_s']:,.0f}/s)")
-    t.add_row("reward per agent (policy-acted, last 100)", fmt(row["rl_reward"], ".2f"))
-    t.add_row("success rate (policy-acted, last 100)", fmt(row["success_rate"], ".0%"))
-    t.add_row("imitation loss", fmt(row["loss_imitation"], ".3f"))
+    t.add_row("reward per agent (policy-acted, last 100)", _fmt(row["rl_reward"], ".2f"))
+    t.add_row("success rate (policy-acted, last 100)", _fmt(row["success_rate"], ".0%"))
+    t.add_row("imitation loss", _fmt(row["loss_imitation"], ".3f"))
     t.add_row("value / valid / blocking loss",
               f"{row['loss_value']:.3f} / {row['loss_valid']:.3f} / {row['loss_blocking']:.3f}")
     t.add_row("learning rate", f"{row['lr']:.2e}")
@@ -49,11 +52,10 @@ LOG_EVERY_S = 60.0
 
 
 def _line(row: dict) -> str:
-    fmt = lambda v, spec: "-" if v != v else format(v, spec)  # noqa: E731  (nan -> "-")
     return (f"{row['elapsed_s']:.0f} s: update {row['update']}, {row['episodes']} episodes, "
             f"{row['samples']:,} agent-steps ({row['samples_per_s']:,.0f}/s), "
-            f"success {fmt(row['success_rate'], '.0%')}, imitation loss {fmt(row['loss_imitation'], '.3f')}, "
-            f"reward {fmt(row['rl_reward'], '.2f')}")
+            f"success {_fmt(row['success_rate'], '.0%')}, imitation loss {_fmt(row['loss_imitation'], '.3f')}, "
+            f"reward {_fmt(row['rl_reward'], '.2f')}")
 
 
 def _log_lines(every_s: float):

@@ -31,7 +31,8 @@ from primalctl.evaluation.runner import EpisodeRecord
 
 PARTIAL = ".partial"
 SCHEMA = 1  # of the files below; part of every key
-_SCALARS = ("success", "steps", "sum_of_costs", "makespan", "on_goal_fraction", "collisions", "invalid_actions")
+# an EpisodeRecord's plain fields go into the JSON; its world comes from the rerun, its arrays are stored apart
+_SCALARS = tuple(f.name for f in dataclasses.fields(EpisodeRecord) if f.name not in ("world", "step_times", "paths"))
 
 
 def _feed(h: Any, value: Any) -> None:
@@ -87,8 +88,7 @@ class Journal:
         return self.folder / f"{key}.npz"
 
     def save(self, key: str, records: Sequence[EpisodeRecord], baseline: Sequence[EpisodeMetrics] | None) -> None:
-        meta = {"key": key, "records": [{k: getattr(r, k) for k in _SCALARS} | {"max_steps": r.max_steps}
-                                        for r in records],
+        meta = {"key": key, "records": [{k: getattr(r, k) for k in _SCALARS} for r in records],
                 "baseline": None if baseline is None else [dataclasses.asdict(m) for m in baseline]}
         arrays = {"meta": np.array(json.dumps(meta))}
         for i, r in enumerate(records):
