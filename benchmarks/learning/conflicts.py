@@ -22,14 +22,12 @@ from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
 from primalctl.core.grid import action_deltas
 from primalctl.core.paths import costs
-from primalctl.expert import solve
 from primalctl.models.policy import load_policy
+from primalctl.models.rollout import sorted_plan
 
 
 def plan(world, pos):
-    order = np.lexsort(pos.T[::-1])  # the agents in row-major order, as the DAgger labeller gives them
-    sol = solve(world.obstacles, pos[order], world.goals[order], inflation=1.0, time_limit=1.0)
-    return sol.paths[:, np.argsort(order)] if sol.solved else None
+    return sorted_plan(world, pos, inflation=1.0, time_limit=1.0)  # as the DAgger labeller asks the expert
 
 
 def legal(env, pos, nxt):

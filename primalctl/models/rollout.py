@@ -49,6 +49,14 @@ class EpisodeStats:
     reward: float  # mean per agent
 
 
+def sorted_plan(world, pos: np.ndarray, inflation: float, time_limit: float) -> np.ndarray | None:
+    """The expert's plan (T+1, N, D) from ``pos`` for ``world``'s goals, searched with the agents given in
+    row-major order of ``pos`` (returned in their own order); None when unsolved within ``time_limit``."""
+    order = np.lexsort(pos.T[::-1])
+    sol = solve(world.obstacles, pos[order], world.goals[order], inflation=inflation, time_limit=time_limit)
+    return sol.paths[:, np.argsort(order)] if sol.solved else None
+
+
 class ExpertLabeller:
     """The expert's next joint move from wherever the team stands (DAgger's labels).
 
@@ -57,10 +65,10 @@ class ExpertLabeller:
     now (a "follow", allowed by the collision model but outside the valid-action mask the policy learns)
     is labelled as standing still: the cell is free one step later and the expert replans then.
 
-    The expert sees the agents sorted by position (row-major), not in their index order. Where two plans
-    cost the same (two agents meeting, either may wait) its choice then depends on where the agents stand,
-    which each agent sees, and not on their indices, which none does: the labels are equivariant to a
-    renumbering of the agents, and a greedy policy can learn one consistent rule for who yields.
+    The expert sees the agents sorted by position (row-major, ``sorted_plan``), not in their index order, so
+    its labels do not depend on how the agents are numbered, which no agent can see; where two plans cost
+    the same, the choice depends on where the agents stand. (Such ties are rare where greedy agents meet:
+    16 of 1,226 conflicts, benchmarks/learning/conflicts.py.)
     """
 
     def __init__(self, inflation: float, time_limit: float) -> None:
@@ -73,14 +81,11 @@ class ExpertLabeller:
         """(N,) expert actions for the current state (``valid``: (N, A) mask), or None when unsolved in time."""
         pos = env.positions
         if self.plan is None or self.t + 1 >= len(self.plan) or not np.array_equal(self.plan[self.t], pos):
-            w = env.world
-            order = np.lexsort(pos.T[::-1])  # row-major order of the current positions
-            sol = solve(w.obstacles, pos[order], w.goals[order], inflation=self.inflation,
-                        time_limit=self.time_limit)
+            plan = sorted_plan(env.world, pos, self.inflation, self.time_limit)
             self.solves += 1
-            if not sol.solved:
+            if plan is None:
                 return None
-            self.plan, self.t = sol.paths[:, np.argsort(order)], 0
+            self.plan, self.t = plan, 0
             if len(self.plan) < 2:  # everyone on goal already
                 return np.zeros(len(pos), dtype=np.int64)
         actions = paths_to_actions(self.plan[self.t:self.t + 2])[0]
