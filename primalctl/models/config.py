@@ -68,14 +68,46 @@ class LossWeights:
 
 @dataclass(frozen=True)
 class WorldConfig:
-    """Training worlds: PRIMAL's distribution, uniform random worlds, or a dataset's worlds (--data)."""
+    """Training worlds: PRIMAL's distribution, uniform random worlds, a grid of them, or a dataset's (--data).
 
-    distribution: Literal["primal", "uniform"] = "primal"
+    ``grid``: each episode draws one of ``sizes``, one of ``densities`` and one of ``teams``, uniformly and
+    independently, like a random cell of PRIMAL's test grid (``size``, ``density`` and ``agents`` are unused).
+    """
+
+    distribution: Literal["primal", "uniform", "grid"] = "primal"
     size: int = 10
     density: float = 0.1
     agents: int = 8
+    sizes: tuple[int, ...] = ()
+    densities: tuple[float, ...] = ()
+    teams: tuple[int, ...] = ()
     max_steps: int = 256
     view_size: int = 11
+
+    def _check(self) -> list[str]:
+        p = []
+        lists = {"sizes": self.sizes, "densities": self.densities, "teams": self.teams}
+        if self.distribution != "grid":
+            p += [f"{k}: only used with distribution: grid (leave it out or set distribution: grid)"
+                  for k, v in lists.items() if v]
+            return p
+        p += [f"{k}: distribution grid needs a non-empty list" for k, v in lists.items() if not v]
+        p += [f"sizes: {v} must be at least 2" for v in self.sizes if v < 2]
+        p += [f"densities: {v} must be in [0, 1)" for v in self.densities if not 0 <= v < 1]
+        p += [f"teams: {v} must be at least 1" for v in self.teams if v < 1]
+        return p
+
+    def fit_problem(self, dim: int) -> str | None:
+        """Why the grid's largest team may not fit its smallest, densest world (at most about half of the
+        free cells), or None."""
+        if self.distribution != "grid" or not (self.sizes and self.densities and self.teams):
+            return None
+        free = min(self.sizes) ** dim * (1 - max(self.densities))
+        if 2 * max(self.teams) <= free:
+            return None
+        return (f"world.teams: {max(self.teams)} agents need about twice as many free cells, and a world of side "
+                f"{min(self.sizes)} at density {max(self.densities)} has about {int(free)}; use smaller teams, "
+                "larger sizes or lower densities")
 
 
 @dataclass(frozen=True)
@@ -136,6 +168,8 @@ class TrainConfig:
             p.append(f"world.agents: {self.world.agents} must be at least 1")
         if self.world.view_size < 3 or self.world.view_size % 2 == 0:
             p.append(f"world.view_size: {self.world.view_size} must be odd and at least 3")
+        if (fit := self.world.fit_problem(self.dim)) is not None:
+            p.append(fit)
         return p
 
 

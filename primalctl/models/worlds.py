@@ -52,6 +52,9 @@ class WorldSource:
         w = self.cfg.world
         if w.distribution == "primal":
             return primal_world(rng, self.cfg.dim, w.agents)
+        if w.distribution == "grid":
+            size, density, team = (v[int(rng.integers(len(v)))] for v in (w.sizes, w.densities, w.teams))
+            return random_world(rng, self.cfg.dim, size, density, team)
         return random_world(rng, self.cfg.dim, w.size, w.density, w.agents)
 
     def demonstration(self, rng: np.random.Generator) -> tuple[World, np.ndarray] | None:

@@ -253,6 +253,34 @@ def test_shipped_models_are_small_inference_only_and_match_their_names(dim, pred
     assert cfg.model.preset == "small"
 
 
+def test_grid_distribution_draws_every_combination_and_trains(tmp_path):
+    import numpy as np
+
+    from primalctl.models.worlds import WorldSource
+
+    cfg = tiny(world={**TINY["world"], "distribution": "grid", "sizes": [6, 8], "densities": [0.0, 0.2],
+                      "teams": [2, 3]})
+    source, rng = WorldSource(cfg), np.random.default_rng(0)
+    seen = set()
+    for _ in range(200):
+        w = source.world(rng)
+        seen.add((w.obstacles.shape, bool(w.obstacles.any()), w.num_agents))
+    assert seen == {((s, s), d, n) for s in (6, 8) for d in (False, True) for n in (2, 3)}
+    tr = Trainer(cfg, tmp_path / "run", device="cpu")  # teams of different sizes side by side in one batch
+    tr.train(Budget(steps=60))
+    assert read_checkpoint(tmp_path / "run" / "checkpoint.pt")["counters"]["samples"] >= 60
+
+
+@pytest.mark.parametrize("world, message", [
+    ({"distribution": "grid", "sizes": [10], "densities": [0.3], "teams": [64]}, "world.teams: 64 agents need"),
+    ({"distribution": "grid", "sizes": [10], "teams": [4]}, "world.densities: distribution grid needs"),
+    ({"distribution": "uniform", "teams": [4]}, "world.teams: only used with distribution: grid"),
+])
+def test_bad_grid_distributions_name_the_key(world, message):
+    with pytest.raises(ConfigError, match=message):
+        tiny(world={**TINY["world"], **world})
+
+
 def test_learning_check_configs_load():
     from pathlib import Path
 
