@@ -281,13 +281,14 @@ def test_bad_grid_distributions_name_the_key(world, message):
         tiny(world={**TINY["world"], **world})
 
 
-def test_learning_check_configs_load():
+def test_benchmark_training_configs_load():
     from pathlib import Path
 
     from primalctl.config import load_yaml
 
-    configs = sorted((Path(__file__).parents[2] / "benchmarks" / "learning").glob("*.yaml"))
-    assert len(configs) == 4
+    bench = Path(__file__).parents[2] / "benchmarks"
+    configs = sorted(bench.glob("learning/*.yaml")) + sorted(bench.glob("suite/*.yaml"))
+    assert len(configs) == 6
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
