@@ -84,6 +84,9 @@ def eval_cmd(
     bf16: Annotated[bool, typer.Option(help="Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs).")]
     = False,
     workers: Annotated[int, typer.Option(help="Episodes in parallel processes.")] = 1,
+    collisions: Annotated[str, typer.Option(
+        help="Who gets a cell that several agents move into: block_both (nobody, docs/collision-model.md) or "
+             "priority (the agent with the lowest index, as PRIMAL's test script and POGEMA do).")] = "block_both",
 ) -> None:
     """Evaluate a policy: success, episode length, sum of costs and more per cell of worlds.
 
@@ -91,12 +94,16 @@ def eval_cmd(
     episode_length.png); PRIMAL's published success appears beside the cells it covers. Each finished cell
     is kept in DIR/.partial until the end: rerun a killed evaluation with the same command to resume it.
     """
+    from primalctl.core.collision import COLLISION_SYSTEMS
     from primalctl.evaluation.baseline import BaselineSpec
+    from primalctl.evaluation.errors import EvaluationError
     from primalctl.evaluation.pipeline import EvalSpec
     from primalctl.evaluation.plan import plan_outputs, policy_for
     from primalctl.evaluation.report import results_table
     from primalctl.evaluation.sources import WorldRequest, build_cells
 
+    if collisions not in COLLISION_SYSTEMS:
+        raise EvaluationError(f"--collisions {collisions!r} is not one of {', '.join(COLLISION_SYSTEMS)}")
     cells, note = build_cells(WorldRequest(dim, size, density, agents, episodes, seed, max_steps, data, map_file,
                                            scen, suite, suite_max_size, suite_max_agents))
     plan_outputs(out, save_paths, animate, workers)
@@ -105,7 +112,7 @@ def eval_cmd(
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None
     keep = -1 if save_paths is not None else animate
-    spec = EvalSpec(factory, built.name, cells, pred_step if policy == "model" else 0, workers, keep, base)
+    spec = EvalSpec(factory, built.name, cells, pred_step if policy == "model" else 0, workers, keep, base, collisions)
     result, journal = _run(spec, built, out)
     console.print(results_table(result, f"primalctl eval: {built.name}"))
     for path in _write_outputs(result, out, built.name, save_paths, animate):

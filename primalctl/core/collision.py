@@ -14,6 +14,8 @@ import numpy as np
 from primalctl import _native
 from primalctl.core.grid import PaddedGrid
 
+COLLISION_SYSTEMS = ("block_both", "priority")
+
 
 @dataclass
 class MoveResult:
@@ -28,8 +30,13 @@ class MoveResult:
 class Occupancy:
     """Agents' cells on a padded grid, with the map cell -> agent + 1 kept in step."""
 
-    def __init__(self, grid: PaddedGrid, cells: np.ndarray) -> None:
+    def __init__(self, grid: PaddedGrid, cells: np.ndarray, collisions: str = "block_both") -> None:
+        """``collisions``: ``block_both`` (the model's rule 2: every mover claiming a cell is refused) or
+        ``priority`` (of the movers claiming a cell nobody stays on, the lowest-index one takes it)."""
+        if collisions not in COLLISION_SYSTEMS:
+            raise ValueError(f"collisions: {collisions!r} is not one of {', '.join(COLLISION_SYSTEMS)}")
         self.grid = grid
+        self.priority = collisions == "priority"
         self.cells = np.array(cells, dtype=np.int64)
         self.occ = grid.new_cell_map()
         self._scratch = grid.new_cell_map()
@@ -50,7 +57,7 @@ class Occupancy:
         actions = np.ascontiguousarray(actions, dtype=np.int64)
         refused, rounds = _native.resolve_actions(
             self.grid.blocked, self.grid.pad, self.occ, self._scratch, self.cells, actions,
-            self._collided, self._moved,
+            self._collided, self._moved, self.priority,
         )
         return MoveResult(self._collided, self._moved, refused, rounds)
 
@@ -59,6 +66,6 @@ class Occupancy:
         targets = np.ascontiguousarray(targets, dtype=np.int64)
         refused, rounds = _native.resolve_targets(
             self.grid.blocked, self.grid.pad, self.occ, self._scratch, self.cells, targets,
-            self._collided, self._moved,
+            self._collided, self._moved, self.priority,
         )
         return MoveResult(self._collided, self._moved, refused, rounds)

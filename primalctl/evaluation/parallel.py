@@ -8,6 +8,7 @@ worker (a ``PrimalError`` such as an unreadable checkpoint) reaches the caller u
 
 from __future__ import annotations
 
+import dataclasses
 import multiprocessing
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -26,13 +27,15 @@ class Job:
     max_steps: int
     pred_steps: int = 0
     keep_paths: bool = False
+    collisions: str = "block_both"
 
 
 _WORKER_POLICY: list = []  # the policy of this worker process, built on its first job
 
 
 def _run(policy: BatchPolicy, job: Job) -> EpisodeRecord:
-    return run_episode(policy, job.world, job.max_steps, pred_steps=job.pred_steps, keep_paths=job.keep_paths)
+    return run_episode(policy, job.world, job.max_steps, pred_steps=job.pred_steps, keep_paths=job.keep_paths,
+                       collisions=job.collisions)
 
 
 def _worker_job(factory: PolicyFactory, job: Job) -> EpisodeRecord:
@@ -44,7 +47,7 @@ def _worker_job(factory: PolicyFactory, job: Job) -> EpisodeRecord:
 def _portable(job: Job) -> Job:
     """The job with a fresh World (no cached padded grids to pickle)."""
     w = job.world
-    return Job(World(w.obstacles, w.starts, w.goals, name=w.name), job.max_steps, job.pred_steps, job.keep_paths)
+    return dataclasses.replace(job, world=World(w.obstacles, w.starts, w.goals, name=w.name))
 
 
 class JobRunner:

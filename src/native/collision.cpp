@@ -1,5 +1,7 @@
 #include "collision.hpp"
 
+#include <algorithm>
+
 namespace primalctl {
 namespace {
 
@@ -33,9 +35,10 @@ bool refuse_cycles(int64_t n, const int64_t* targets, const int32_t* occ, std::v
 }  // namespace
 
 ResolveResult resolve_moves(const Grid& g, int64_t n, int64_t* cells, const int64_t* targets, int32_t* occ,
-                            int32_t* cnt, uint8_t* collided, uint8_t* moved) {
+                            int32_t* cnt, uint8_t* collided, uint8_t* moved, bool priority) {
     ResolveResult res;
     std::vector<uint8_t> moving(static_cast<size_t>(n)), refuse(static_cast<size_t>(n), 0);
+    std::vector<int64_t> taken;  // priority: contested cells already given to a lower-index mover this round
     for (int64_t i = 0; i < n; ++i) {
         moved[i] = 0;
         collided[i] = 0;
@@ -49,11 +52,21 @@ ResolveResult resolve_moves(const Grid& g, int64_t n, int64_t* cells, const int6
         ++res.rounds;
         bool any = false;
         for (int64_t i = 0; i < n; ++i) ++cnt[moving[i] ? targets[i] : cells[i]];
+        taken.clear();
         for (int64_t i = 0; i < n; ++i) {
             if (!moving[i]) continue;
-            if (cnt[targets[i]] > 1) { refuse[i] = 1; any = true; continue; }
-            int64_t j = static_cast<int64_t>(occ[targets[i]]) - 1;
-            if (j >= 0 && moving[j] && targets[j] == cells[i]) { refuse[i] = 1; any = true; }
+            const int64_t t = targets[i];
+            const int64_t j = static_cast<int64_t>(occ[t]) - 1;  // who stands on the target now
+            bool refused = false;
+            if (cnt[t] > 1) {
+                // priority: agents are visited in index order, so the first mover claiming a cell nobody
+                // stays on takes it
+                refused = !priority || (j >= 0 && !moving[j]) ||
+                          std::find(taken.begin(), taken.end(), t) != taken.end();
+                if (!refused) taken.push_back(t);
+            }
+            refused = refused || (j >= 0 && moving[j] && targets[j] == cells[i]);  // swap
+            if (refused) { refuse[i] = 1; any = true; }
         }
         for (int64_t i = 0; i < n; ++i) --cnt[moving[i] ? targets[i] : cells[i]];
         if (!any) any = refuse_cycles(n, targets, occ, moving, refuse);

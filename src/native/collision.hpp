@@ -11,6 +11,11 @@
 // Rules 2-4 are applied in rounds until nothing changes, each round judging every agent against the
 // state left by the previous round, so refusals propagate along chains of followers and the outcome
 // does not depend on agent order. A mover may follow another into the cell it leaves.
+//
+// With `priority` (POGEMA's "priority" collision system; PRIMAL's test steps agents one at a time in index
+// order, which has the same effect here) rule 2 changes for a cell that only movers claim: the mover with
+// the lowest index takes it and the others are refused. A cell an agent stays on still refuses every
+// mover, and rules 3-4 are unchanged, so the outcome is still a valid joint move under the rules above.
 #pragma once
 
 #include <cstdint>
@@ -30,6 +35,6 @@ struct ResolveResult {
 // cnt: padded-volume int32 scratch, all zero on entry and on exit.
 // collided[n], moved[n]: outputs (0/1).
 ResolveResult resolve_moves(const Grid& g, int64_t n, int64_t* cells, const int64_t* targets, int32_t* occ,
-                            int32_t* cnt, uint8_t* collided, uint8_t* moved);
+                            int32_t* cnt, uint8_t* collided, uint8_t* moved, bool priority = false);
 
 }  // namespace primalctl

@@ -71,6 +71,17 @@ def test_a_changed_setting_runs_the_cells_again(tmp_path, monkeypatch):
     assert "resuming" not in res.output and seen == [False] * 8
 
 
+def test_another_collision_system_runs_the_cells_again(tmp_path, monkeypatch):
+    out = tmp_path / "e"
+    with monkeypatch.context() as m:
+        kill_after(m, 2)
+        assert run_eval(out).exit_code == 130
+    seen = kill_after(monkeypatch, 0)
+    res = run_eval(out, "--collisions", "priority")
+    assert res.exit_code == 0, res.output
+    assert "resuming" not in res.output and seen == [False] * 8
+
+
 def test_resumed_cells_keep_their_saved_paths(tmp_path, monkeypatch):
     out, paths = tmp_path / "e", tmp_path / "paths.h5"
     with monkeypatch.context() as m:

@@ -10,10 +10,10 @@ from primalctl.core.collision import Occupancy
 STAY, DOWN, UP, RIGHT, LEFT, ZUP, ZDOWN = range(7)
 
 
-def step(drawing: str, actions: list[int]):
+def step(drawing: str, actions: list[int], collisions: str = "block_both"):
     world = world_from_ascii(drawing)
     grid = world.padded()
-    occ = Occupancy(grid, grid.cells(world.starts))
+    occ = Occupancy(grid, grid.cells(world.starts), collisions)
     res = occ.apply_actions(np.array(actions))
     return world.starts, occ.positions(), res.collided.astype(bool).tolist(), res.moved.astype(bool).tolist(), occ
 
@@ -193,3 +193,47 @@ def test_three_cycle_with_a_tail_blocks_the_tail():
     targets = grid.cells(np.array([[0, 1], [1, 1], [0, 0], [1, 1]]))
     res = occ.apply_targets(targets)
     assert res.collided.tolist() == [1, 1, 1, 1]
+
+
+# -- the "priority" collision system: the lowest-index mover takes a cell that only movers claim ----------
+
+def test_priority_gives_a_contested_cell_to_the_first_agent():
+    _, after, collided, moved, _ = step("A.B", [RIGHT, LEFT], "priority")
+    assert collided == [False, True] and moved == [True, False]
+    assert after.tolist() == [[0, 1], [0, 2]]
+    _, after, collided, _, _ = step("B.A", [LEFT, RIGHT], "priority")  # by index (A), not by position
+    assert collided == [False, True] and after.tolist() == [[0, 1], [0, 0]]
+
+
+def test_priority_still_refuses_a_cell_someone_stays_on_and_swaps_and_rotations():
+    _, _, collided, _, _ = step("AB.", [RIGHT, STAY], "priority")
+    assert collided == [True, False]
+    _, _, collided, _, _ = step("AB", [RIGHT, LEFT], "priority")
+    assert collided == [True, True]
+    _, _, collided, _, _ = step("AB\nDC", [RIGHT, DOWN, LEFT, UP], "priority")
+    assert collided == [True] * 4
+
+
+def test_priority_winner_lets_its_followers_through_and_the_losers_chain_is_blocked():
+    # A (0,2) and B (1,3) both want (0,3): A wins; C follows B, who lost, so C is refused too.
+    drawing = """
+    ..A..
+    ...B.
+    ...C.
+    """
+    _, after, collided, _, _ = step(drawing, [RIGHT, UP, UP], "priority")
+    assert collided == [False, True, True]
+    assert after.tolist() == [[0, 3], [1, 3], [2, 3]]
+    # three claimants of one cell: only the first moves
+    drawing = """
+    .B.
+    A.C
+    """
+    _, after, collided, _, _ = step(drawing, [RIGHT, DOWN, LEFT], "priority")
+    assert collided == [False, True, True] and after.tolist() == [[1, 1], [0, 1], [1, 2]]
+
+
+def test_unknown_collision_system_is_an_error():
+    world = world_from_ascii("A.")
+    with pytest.raises(ValueError, match="collisions: 'first' is not one of block_both, priority"):
+        Occupancy(world.padded(), world.padded().cells(world.starts), "first")

@@ -245,3 +245,12 @@ def test_render_ansi():
     rgb = MAPFEnv(world=world_from_ascii("A.a#"), render_mode="rgb_array")
     rgb.reset()
     assert rgb.render().shape == (8, 32, 3)
+
+
+def test_collision_system_reaches_the_environment():
+    world = world_from_ascii("A.B")
+    for system, moved in (("block_both", [False, False]), ("priority", [True, False])):
+        env = MAPFEnv(world=world, view_size=3, collisions=system)
+        env.reset()
+        env.step(np.array([3, 4]))  # both move into the middle cell
+        assert (env.positions != world.starts).any(axis=1).tolist() == moved
