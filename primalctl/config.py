@@ -8,6 +8,7 @@ its key path (``rewards.collision: expected a number, got 'high'``). Each datacl
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 import types
 import typing
@@ -43,6 +44,9 @@ def _type_name(tp: Any) -> str:
 
 def _convert_scalar(tp: Any, value: Any, path: str, errors: list[str]) -> Any:
     if tp is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+        if not math.isfinite(value):
+            errors.append(f"{path}: expected a finite number, got {value!r}")
+            return None
         return float(value)
     if tp is Any or (tp in (int, str, bool) and type(value) is tp):
         return value

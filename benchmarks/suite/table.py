@@ -37,6 +37,9 @@ def main() -> None:
     dims = {key[0] for key in pol}
     if len(dims) > 1:
         raise SystemExit(f"the results mix dimensions {sorted(dims)}; make one table per dimension")
+    systems = {c.get("collision_system", "block_both") for c in pol.values()}  # older files: block_both
+    if len(systems) > 1:
+        raise SystemExit(f"the results mix collision systems {sorted(systems)}; make one table per system")
     print(f"| side | density | agents | episodes | success | PRIMAL (published) | {args.baseline_label} "
           "| agents on goal | episode length |")
     print("|---|---|---|---|---|---|---|---|---|")

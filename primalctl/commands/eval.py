@@ -84,9 +84,9 @@ def eval_cmd(
     bf16: Annotated[bool, typer.Option(help="Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs).")]
     = False,
     workers: Annotated[int, typer.Option(help="Episodes in parallel processes.")] = 1,
-    collisions: Annotated[str, typer.Option(
-        help="Who gets a cell that several agents move into: block_both (nobody, docs/collision-model.md) or "
-             "priority (the agent with the lowest index, as PRIMAL's test script and POGEMA do).")] = "block_both",
+    collision_system: Annotated[str, typer.Option(
+        help="Who gets a cell that several agents move into: block_both (nobody) or priority (the agent with "
+             "the lowest index); docs/collision-model.md.")] = "block_both",
 ) -> None:
     """Evaluate a policy: success, episode length, sum of costs and more per cell of worlds.
 
@@ -102,8 +102,8 @@ def eval_cmd(
     from primalctl.evaluation.report import results_table
     from primalctl.evaluation.sources import WorldRequest, build_cells
 
-    if collisions not in COLLISION_SYSTEMS:
-        raise EvaluationError(f"--collisions {collisions!r} is not one of {', '.join(COLLISION_SYSTEMS)}")
+    if collision_system not in COLLISION_SYSTEMS:
+        raise EvaluationError(f"--collision-system {collision_system!r} is not one of {', '.join(COLLISION_SYSTEMS)}")
     cells, note = build_cells(WorldRequest(dim, size, density, agents, episodes, seed, max_steps, data, map_file,
                                            scen, suite, suite_max_size, suite_max_agents))
     plan_outputs(out, save_paths, animate, workers)
@@ -112,7 +112,8 @@ def eval_cmd(
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None
     keep = -1 if save_paths is not None else animate
-    spec = EvalSpec(factory, built.name, cells, pred_step if policy == "model" else 0, workers, keep, base, collisions)
+    spec = EvalSpec(factory, built.name, cells, pred_step if policy == "model" else 0, workers, keep, base,
+                    collision_system)
     result, journal = _run(spec, built, out)
     console.print(results_table(result, f"primalctl eval: {built.name}"))
     for path in _write_outputs(result, out, built.name, save_paths, animate):

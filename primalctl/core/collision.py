@@ -30,13 +30,13 @@ class MoveResult:
 class Occupancy:
     """Agents' cells on a padded grid, with the map cell -> agent + 1 kept in step."""
 
-    def __init__(self, grid: PaddedGrid, cells: np.ndarray, collisions: str = "block_both") -> None:
-        """``collisions``: ``block_both`` (the model's rule 2: every mover claiming a cell is refused) or
+    def __init__(self, grid: PaddedGrid, cells: np.ndarray, collision_system: str = "block_both") -> None:
+        """``collision_system``: ``block_both`` (the model's rule 2: every mover claiming a cell is refused) or
         ``priority`` (of the movers claiming a cell nobody stays on, the lowest-index one takes it)."""
-        if collisions not in COLLISION_SYSTEMS:
-            raise ValueError(f"collisions: {collisions!r} is not one of {', '.join(COLLISION_SYSTEMS)}")
+        if collision_system not in COLLISION_SYSTEMS:
+            raise ValueError(f"collision_system: {collision_system!r} is not one of {', '.join(COLLISION_SYSTEMS)}")
         self.grid = grid
-        self.priority = collisions == "priority"
+        self.priority = collision_system == "priority"
         self.cells = np.array(cells, dtype=np.int64)
         self.occ = grid.new_cell_map()
         self._scratch = grid.new_cell_map()

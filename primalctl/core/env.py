@@ -85,7 +85,7 @@ class MAPFEnv(gym.Env):
     def _load(self, world: World) -> None:
         self.world = world
         self.grid = PaddedGrid(world.obstacles, self.observer.radius)
-        self.occ = Occupancy(self.grid, self.grid.cells(world.starts), self.config.collisions)
+        self.occ = Occupancy(self.grid, self.grid.cells(world.starts), self.config.collision_system)
         self.goal_cells = self.grid.cells(world.goals)
         self.goal_owner = self.grid.new_cell_map()
         self.goal_owner.ravel()[self.goal_cells] = np.arange(1, world.num_agents + 1, dtype=np.int32)

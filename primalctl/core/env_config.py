@@ -34,7 +34,7 @@ class EnvConfig:
     blocking_threshold: int = 10
     # who gets a cell that several movers claim (docs/collision-model.md): nobody ("block_both"), or the mover
     # with the lowest index ("priority", as in PRIMAL's test and POGEMA's default)
-    collisions: Literal["block_both", "priority"] = "block_both"
+    collision_system: Literal["block_both", "priority"] = "block_both"
     rewards: RewardConfig = field(default_factory=RewardConfig)
 
     def _check(self) -> list[str]:

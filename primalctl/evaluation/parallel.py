@@ -27,7 +27,7 @@ class Job:
     max_steps: int
     pred_steps: int = 0
     keep_paths: bool = False
-    collisions: str = "block_both"
+    collision_system: str = "block_both"
 
 
 _WORKER_POLICY: list = []  # the policy of this worker process, built on its first job
@@ -35,7 +35,7 @@ _WORKER_POLICY: list = []  # the policy of this worker process, built on its fir
 
 def _run(policy: BatchPolicy, job: Job) -> EpisodeRecord:
     return run_episode(policy, job.world, job.max_steps, pred_steps=job.pred_steps, keep_paths=job.keep_paths,
-                       collisions=job.collisions)
+                       collision_system=job.collision_system)
 
 
 def _worker_job(factory: PolicyFactory, job: Job) -> EpisodeRecord:

@@ -32,7 +32,7 @@ class EvalSpec:
     workers: int = 1
     keep_paths: int = 0  # trajectories kept for the first this many episodes (-1: all)
     baseline: BaselineSpec | None = None
-    collisions: str = "block_both"  # the environment's collision system (docs/collision-model.md)
+    collision_system: str = "block_both"  # docs/collision-model.md
 
     @property
     def episodes(self) -> int:
@@ -52,7 +52,7 @@ class CellResult:
     baseline_name: str | None = None
     baseline_metrics: list[EpisodeMetrics] | None = None
     published: float | None = None
-    collisions: str = "block_both"
+    collision_system: str = "block_both"
     summary: dict = field(init=False)
     baseline_summary: dict | None = field(init=False)
 
@@ -66,8 +66,8 @@ class CellResult:
 
     def row(self) -> dict:
         """One flat record: world description, policy aggregates, published rate, baseline aggregates."""
-        row = {**self.cell.describe(), "policy": self.policy_name, "collisions": self.collisions, **self.summary,
-               "primal_published_success": self.published, "baseline": self.baseline_name}
+        row = {**self.cell.describe(), "policy": self.policy_name, "collision_system": self.collision_system,
+               **self.summary, "primal_published_success": self.published, "baseline": self.baseline_name}
         for key, value in (self.baseline_summary or {}).items():
             row[f"baseline_{key}"] = value
         return row
@@ -92,7 +92,7 @@ def _cell_jobs(spec: EvalSpec) -> list[list[Job]]:
         jobs = []
         for world in cw.worlds:
             jobs.append(Job(world, cw.cell.max_steps, spec.pred_steps, spec.keep_paths < 0 or n < spec.keep_paths,
-                            spec.collisions))
+                            spec.collision_system))
             n += 1
         out.append(jobs)
     return out
@@ -104,7 +104,7 @@ def run_fingerprint(spec: EvalSpec) -> dict:
 
     base = None if spec.baseline is None else dataclasses.asdict(spec.baseline)
     return {"policy": spec.factory.fingerprint(), "name": spec.policy_name, "pred_steps": spec.pred_steps,
-            "baseline": base, "collisions": spec.collisions, "version": __version__}
+            "baseline": base, "collision_system": spec.collision_system, "version": __version__}
 
 
 def _cell_key(journal: Journal, cw: CellWorlds, jobs: list[Job]) -> str:
@@ -154,7 +154,7 @@ def evaluate(spec: EvalSpec, policy: BatchPolicy | None = None, progress: Progre
                 done += len(jobs) * (2 if base is not None else 1)
                 advance(0)
             result = CellResult(cw.cell, spec.policy_name, [episode_metrics(r) for r in recs], name, base,
-                                published_success(cw.cell), spec.collisions)
+                                published_success(cw.cell), spec.collision_system)
             cells.append(result)
             records += recs
             if on_cell:

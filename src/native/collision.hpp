@@ -12,10 +12,12 @@
 // state left by the previous round, so refusals propagate along chains of followers and the outcome
 // does not depend on agent order. A mover may follow another into the cell it leaves.
 //
-// With `priority` (POGEMA's "priority" collision system; PRIMAL's test steps agents one at a time in index
-// order, which has the same effect here) rule 2 changes for a cell that only movers claim: the mover with
-// the lowest index takes it and the others are refused. A cell an agent stays on still refuses every
-// mover, and rules 3-4 are unchanged, so the outcome is still a valid joint move under the rules above.
+// With `priority` (index priority for contested cells, in the spirit of POGEMA's "priority" system and of
+// PRIMAL's test script, which both move agents one at a time) rule 2 changes for a cell that only movers
+// claim: the mover with the lowest index takes it and the others are refused. A cell an agent stays on
+// still refuses every mover, and rules 3-4 are unchanged, so the outcome is still a valid joint move under
+// the rules above. Unlike one-at-a-time stepping, agents still move at once: a lower-index agent may follow
+// a higher-index one into the cell it leaves.
 #pragma once
 
 #include <cstdint>

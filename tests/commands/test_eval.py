@@ -133,7 +133,7 @@ def test_two_workers_give_the_same_results(tmp_path):
     (["--suite", "primal", "--data", "x.h5"], "exclude each other"),
     (["--agents", 4, "--size", 6, "--baseline", "cbs"], "baseline 'cbs'"),
     (["--agents", 4, "--size", 6, "--workers", 0], "--workers 0"),
-    (["--agents", 4, "--size", 6, "--collisions", "first"], "--collisions 'first' is not one of block_both, priority"),
+    (["--agents", 4, "--size", 6, "--collision-system", "first"], "--collision-system 'first' is not one of"),
 ])
 def test_bad_input_gives_one_line(tmp_path, args, fragment):
     one_line_error(run_eval(*args, "--out", tmp_path / "e"), fragment)
@@ -234,9 +234,9 @@ def test_unreadable_checkpoint_is_one_line_naming_it(tmp_path, monkeypatch):
 def test_collision_system_is_applied_and_reported(tmp_path):
     rows = {}
     for system in ("block_both", "priority"):
-        ok(run_eval("--size", 8, "--density", 0.0, "--agents", 24, "--episodes", 3, "--collisions", system,
+        ok(run_eval("--size", 8, "--density", 0.0, "--agents", 24, "--episodes", 3, "--collision-system", system,
                     "--out", tmp_path / system))
         rows[system] = json.loads((tmp_path / system / "results.json").read_text())[0]
-        assert rows[system]["collisions"] == system
+        assert rows[system]["collision_system"] == system
     # 24 shortest-path agents on 8x8 contest cells all the time; letting one of them through refuses fewer
     assert rows["priority"]["collisions_per_agent_step"] < rows["block_both"]["collisions_per_agent_step"]

@@ -77,7 +77,7 @@ def test_another_collision_system_runs_the_cells_again(tmp_path, monkeypatch):
         kill_after(m, 2)
         assert run_eval(out).exit_code == 130
     seen = kill_after(monkeypatch, 0)
-    res = run_eval(out, "--collisions", "priority")
+    res = run_eval(out, "--collision-system", "priority")
     assert res.exit_code == 0, res.output
     assert "resuming" not in res.output and seen == [False] * 8
 

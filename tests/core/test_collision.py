@@ -10,10 +10,10 @@ from primalctl.core.collision import Occupancy
 STAY, DOWN, UP, RIGHT, LEFT, ZUP, ZDOWN = range(7)
 
 
-def step(drawing: str, actions: list[int], collisions: str = "block_both"):
+def step(drawing: str, actions: list[int], collision_system: str = "block_both"):
     world = world_from_ascii(drawing)
     grid = world.padded()
-    occ = Occupancy(grid, grid.cells(world.starts), collisions)
+    occ = Occupancy(grid, grid.cells(world.starts), collision_system)
     res = occ.apply_actions(np.array(actions))
     return world.starts, occ.positions(), res.collided.astype(bool).tolist(), res.moved.astype(bool).tolist(), occ
 
@@ -235,5 +235,5 @@ def test_priority_winner_lets_its_followers_through_and_the_losers_chain_is_bloc
 
 def test_unknown_collision_system_is_an_error():
     world = world_from_ascii("A.")
-    with pytest.raises(ValueError, match="collisions: 'first' is not one of block_both, priority"):
+    with pytest.raises(ValueError, match="collision_system: 'first' is not one of block_both, priority"):
         Occupancy(world.padded(), world.padded().cells(world.starts), "first")

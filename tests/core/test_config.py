@@ -26,3 +26,11 @@ def test_integers_stay_integers_and_non_numbers_stay_errors(tmp_path):
     path.write_text("workers: 1e3\n")
     with pytest.raises(ConfigError, match="workers: expected an integer"):
         load_yaml(TrainConfig, path)
+
+
+@pytest.mark.parametrize("text", ["1e999", ".inf", ".nan"])
+def test_non_finite_numbers_are_errors(tmp_path, text):
+    path = tmp_path / "c.yaml"
+    path.write_text(f"lr: {text}\n")
+    with pytest.raises(ConfigError, match="lr: expected a finite number"):
+        load_yaml(TrainConfig, path)

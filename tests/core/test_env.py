@@ -250,7 +250,7 @@ def test_render_ansi():
 def test_collision_system_reaches_the_environment():
     world = world_from_ascii("A.B")
     for system, moved in (("block_both", [False, False]), ("priority", [True, False])):
-        env = MAPFEnv(world=world, view_size=3, collisions=system)
+        env = MAPFEnv(world=world, view_size=3, collision_system=system)
         env.reset()
         env.step(np.array([3, 4]))  # both move into the middle cell
         assert (env.positions != world.starts).any(axis=1).tolist() == moved

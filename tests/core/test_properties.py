@@ -16,15 +16,16 @@ def episodes(draw):
     agents = draw(st.integers(1, max(1, min(12, free // 2))))
     seed = draw(st.integers(0, 2**31 - 1))
     steps = draw(st.integers(1, 25))
-    collisions = draw(st.sampled_from(["block_both", "priority"]))
-    return dim, size, density, agents, seed, steps, collisions
+    system = draw(st.sampled_from(["block_both", "priority"]))
+    return dim, size, density, agents, seed, steps, system
 
 
 @settings(max_examples=80, deadline=None)
 @given(episodes())
 def test_invariants_hold_for_random_actions(case):
-    dim, size, density, agents, seed, steps, collisions = case
-    env = MAPFEnv(dim=dim, size=size, density=density, num_agents=agents, view_size=3, collisions=collisions)
+    dim, size, density, agents, seed, steps, system = case
+    env = MAPFEnv(dim=dim, size=size, density=density, num_agents=agents, view_size=3,
+                  collision_system=system)
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
     obstacles = env.world.obstacles
