@@ -44,6 +44,7 @@ def main() -> None:
           "| agents on goal | episode length |")
     print("|---|---|---|---|---|---|---|---|---|")
     met = target = 0
+    ours, theirs = [], []
     for key in sorted(pol):
         c = pol[key]
         b = c.get("baseline_success_rate")
@@ -55,9 +56,12 @@ def main() -> None:
         if c["size"] in (20, 40) and c["density"] <= 0.2 + 1e-9 and c["agents"] <= 64 and pub is not None:
             target += 1
             met += c["success_rate"] >= pub
+            ours.append(c["success_rate"])
+            theirs.append(pub)
     if target:
         print(f"\ntarget cells (side 20/40, density <= 0.2, teams <= 64) at or above PRIMAL's published success: "
-              f"{met} of {target}")
+              f"{met} of {target}; mean success over them {pct(sum(ours) / target)} "
+              f"(PRIMAL published: {pct(sum(theirs) / target)})")
     else:
         print("\nno target cells with a published rate here (PRIMAL published 2D only)")
 
