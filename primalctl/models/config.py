@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
+from primalctl.core.generators import check_density
 from primalctl.errors import ConfigError
 
 PRESETS: dict[str, dict[str, int]] = {
@@ -93,7 +94,11 @@ class WorldConfig:
             return p
         p += [f"{k}: distribution grid needs a non-empty list" for k, v in lists.items() if not v]
         p += [f"sizes: {v} must be at least 2" for v in self.sizes if v < 2]
-        p += [f"densities: {v} must be in [0, 1)" for v in self.densities if not 0 <= v < 1]
+        for v in self.densities:
+            try:
+                check_density(v)
+            except ConfigError as exc:
+                p.append(f"densities: {exc}")
         p += [f"teams: {v} must be at least 1" for v in self.teams if v < 1]
         return p
 

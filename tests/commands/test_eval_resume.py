@@ -60,24 +60,15 @@ def test_killed_suite_resumes_with_the_same_results(tmp_path, monkeypatch, extra
     assert not (out / ".partial").exists()
 
 
-def test_a_changed_setting_runs_the_cells_again(tmp_path, monkeypatch):
+@pytest.mark.parametrize("changed", [["--seed", "7"],  # other worlds
+                                     ["--collision-system", "priority"]])  # other outcomes on the same worlds
+def test_a_changed_setting_runs_the_cells_again(tmp_path, monkeypatch, changed):
     out = tmp_path / "e"
     with monkeypatch.context() as m:
         kill_after(m, 2)
         assert run_eval(out).exit_code == 130
     seen = kill_after(monkeypatch, 0)
-    res = run_eval(out, "--seed", "7")  # other worlds: nothing to resume
-    assert res.exit_code == 0, res.output
-    assert "resuming" not in res.output and seen == [False] * 8
-
-
-def test_another_collision_system_runs_the_cells_again(tmp_path, monkeypatch):
-    out = tmp_path / "e"
-    with monkeypatch.context() as m:
-        kill_after(m, 2)
-        assert run_eval(out).exit_code == 130
-    seen = kill_after(monkeypatch, 0)
-    res = run_eval(out, "--collision-system", "priority")
+    res = run_eval(out, *changed)  # nothing to resume
     assert res.exit_code == 0, res.output
     assert "resuming" not in res.output and seen == [False] * 8
 
