@@ -71,8 +71,9 @@ class LossWeights:
 class WorldConfig:
     """Training worlds: PRIMAL's distribution, uniform random worlds, a grid of them, or a dataset's (--data).
 
-    ``grid``: each episode draws one of ``sizes``, one of ``densities`` and one of ``teams``, uniformly and
-    independently, like a random cell of PRIMAL's test grid (``size``, ``density`` and ``agents`` are unused).
+    ``grid``: each episode draws a combination of one of ``sizes``, one of ``densities`` and one of ``teams``,
+    uniformly among those where the team fits the world (``cells``), like a random cell of PRIMAL's test grid
+    (``size``, ``density`` and ``agents`` are unused).
     """
 
     distribution: Literal["primal", "uniform", "grid"] = "primal"
@@ -102,17 +103,32 @@ class WorldConfig:
         p += [f"teams: {v} must be at least 1" for v in self.teams if v < 1]
         return p
 
+    def cells(self, dim: int) -> list[tuple[int, float, int]]:
+        """The grid's (side, density, team) combinations whose team fits its world (at most about half of the
+        free cells), the ones ``grid`` draws from; like PRIMAL's test grid, which skips teams too big for a side."""
+        return [(s, d, n) for s in self.sizes for d in self.densities for n in self.teams
+                if 2 * n <= s**dim * (1 - d)]
+
     def fit_problem(self, dim: int) -> str | None:
-        """Why the grid's largest team may not fit its smallest, densest world (at most about half of the
-        free cells), or None."""
+        """Why a listed side, density or team takes part in no combination that fits, or None."""
         if self.distribution != "grid" or not (self.sizes and self.densities and self.teams):
             return None
-        free = min(self.sizes) ** dim * (1 - max(self.densities))
-        if 2 * max(self.teams) <= free:
-            return None
-        return (f"world.teams: {max(self.teams)} agents need about twice as many free cells, and a world of side "
-                f"{min(self.sizes)} at density {max(self.densities)} has about {int(free)}; use smaller teams, "
-                "larger sizes or lower densities")
+        cells = self.cells(dim)
+        free = int(max(self.sizes) ** dim * (1 - min(self.densities)))
+        for team in self.teams:
+            if not any(n == team for _, _, n in cells):
+                return (f"world.teams: {team} agents fit no world of the grid (they need about twice as many free "
+                        f"cells, and the largest, side {max(self.sizes)} at density {min(self.densities)}, has "
+                        f"about {free}); use smaller teams, larger sizes or lower densities")
+        for side in self.sizes:
+            if not any(s == side for s, _, _ in cells):
+                return (f"world.sizes: side {side} fits none of the teams (the smallest, {min(self.teams)} agents, "
+                        "needs about twice as many free cells); drop it or add a smaller team")
+        for density in self.densities:
+            if not any(d == density for _, d, _ in cells):
+                return (f"world.densities: {density} leaves too few free cells for every team on every side; "
+                        "drop it or add a smaller team")
+        return None
 
 
 @dataclass(frozen=True)
@@ -140,6 +156,10 @@ class TrainConfig:
     # share of DAgger episodes acted greedily (argmax over the valid actions, as evaluated) instead of sampled:
     # the greedy policy's own dead ends get labelled too
     dagger_greedy: float = 0.0
+    # focusing exponent of the imitation loss (focal loss, Lin et al. 2017): -(1 - p)^gamma log p, with p the
+    # probability of the expert's action. 0 is plain cross-entropy (PRIMAL); larger values weigh the labels
+    # the network still gets wrong (rare "give way" moves) above the many it already predicts
+    il_focal_gamma: float = 0.0
     expert_time_limit: float = 2.0  # online expert, when no dataset is given
     expert_inflation: float = 2.0
     seed: int = 0
@@ -157,8 +177,8 @@ class TrainConfig:
             p.append(f"pred_step: {self.pred_step} must be 0 or more")
         if self.lr <= 0:
             p.append(f"lr: {self.lr} must be positive")
-        if self.lr_adapt_coeff < 0:
-            p.append(f"lr_adapt_coeff: {self.lr_adapt_coeff} must be 0 or more")
+        p += [f"{k}: {getattr(self, k)} must be 0 or more" for k in ("lr_adapt_coeff", "il_focal_gamma")
+              if getattr(self, k) < 0]
         if not 0 < self.gamma <= 1:
             p.append(f"gamma: {self.gamma} must be in (0, 1]")
         p += [f"{k}: {getattr(self, k)} must be in [0, 1]" for k in ("il_prob", "dagger_greedy")

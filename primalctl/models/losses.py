@@ -7,7 +7,8 @@ action was drawn from (drawing among valid actions but scoring the full softmax 
 invalid actions and collapses the policy). Every step: the
 valid-action loss (binary cross-entropy between sigmoid(policy logits) and the valid mask, summed over the
 actions as in eq. 8; eq. 10) and
-the blocking loss (eq. 9). Imitation steps: cross-entropy on the expert's action. Means over real steps.
+the blocking loss (eq. 9). Imitation steps: cross-entropy on the expert's action (optionally focal).
+Means over real steps.
 """
 
 from __future__ import annotations
@@ -88,6 +89,11 @@ def _mean(x: torch.Tensor, m: torch.Tensor) -> torch.Tensor:
     return (x * m).sum() / m.sum().clamp(min=1.0)
 
 
+def _focus(logp: torch.Tensor, gamma: float) -> torch.Tensor | float:
+    """Focal loss's modulating factor (1 - p)^gamma (1 when gamma is 0), differentiated through as in the paper."""
+    return 1.0 if gamma == 0 else (1.0 - logp.exp()).clamp(min=0.0) ** gamma
+
+
 def compute_losses(model: torch.nn.Module, batch: Batch, cfg: TrainConfig) -> dict[str, torch.Tensor]:
     """``model`` maps (view, goal, state) sequences to NetOutput (PrimalNet.forward_sequence or its DDP)."""
     out = model(batch.view, batch.goal, batch.state0, batch.mask)
@@ -118,7 +124,7 @@ def compute_losses(model: torch.nn.Module, batch: Batch, cfg: TrainConfig) -> di
             out.logits, batch.valid.flatten(0, 1), reduction="none").sum(1), mask),
         "blocking": _mean(F.binary_cross_entropy_with_logits(
             out.blocking, batch.blocking.flatten(), reduction="none"), mask),
-        "imitation": _mean(-logp_il, il),
+        "imitation": _mean(-logp_il * _focus(logp_il, cfg.il_focal_gamma), il),
     }
     losses["total"] = (losses["policy"] + w.value * losses["value"] - w.entropy * losses["entropy"]
                        + w.valid * losses["valid"] + w.blocking * losses["blocking"]

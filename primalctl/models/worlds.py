@@ -53,7 +53,8 @@ class WorldSource:
         if w.distribution == "primal":
             return primal_world(rng, self.cfg.dim, w.agents)
         if w.distribution == "grid":
-            size, density, team = (v[int(rng.integers(len(v)))] for v in (w.sizes, w.densities, w.teams))
+            cells = w.cells(self.cfg.dim)
+            size, density, team = cells[int(rng.integers(len(cells)))]
             return random_world(rng, self.cfg.dim, size, density, team)
         return random_world(rng, self.cfg.dim, w.size, w.density, w.agents)
 

@@ -271,8 +271,26 @@ def test_grid_distribution_draws_every_combination_and_trains(tmp_path):
     assert read_checkpoint(tmp_path / "run" / "checkpoint.pt")["counters"]["samples"] >= 60
 
 
+def test_grid_distribution_skips_only_the_teams_too_big_for_a_world():
+    import numpy as np
+
+    from primalctl.models.worlds import WorldSource
+
+    # like PRIMAL's test grid, which has no 64-agent cells on side 10: 64 agents need about 128 free cells
+    cfg = tiny(world={**TINY["world"], "distribution": "grid", "sizes": [10, 20], "densities": [0.0, 0.2],
+                      "teams": [4, 64]})
+    assert sorted(cfg.world.cells(2)) == sorted(
+        [(10, 0.0, 4), (10, 0.2, 4), (20, 0.0, 4), (20, 0.0, 64), (20, 0.2, 4), (20, 0.2, 64)])
+    source, rng = WorldSource(cfg), np.random.default_rng(0)
+    seen = {(w.obstacles.shape[0], w.num_agents) for w in (source.world(rng) for _ in range(100))}
+    assert seen == {(10, 4), (20, 4), (20, 64)}
+
+
 @pytest.mark.parametrize("world, message", [
-    ({"distribution": "grid", "sizes": [10], "densities": [0.3], "teams": [64]}, "world.teams: 64 agents need"),
+    ({"distribution": "grid", "sizes": [10], "densities": [0.3], "teams": [64]}, "world.teams: 64 agents fit no world"),
+    ({"distribution": "grid", "sizes": [4, 20], "densities": [0.0], "teams": [16]}, "world.sizes: side 4 fits none"),
+    ({"distribution": "grid", "sizes": [10], "densities": [0.0, 0.9], "teams": [8]},
+     "world.densities: 0.9 leaves too few free cells"),
     ({"distribution": "grid", "sizes": [10], "teams": [4]}, "world.densities: distribution grid needs"),
     ({"distribution": "uniform", "teams": [4]}, "world.teams: only used with distribution: grid"),
 ])
@@ -288,7 +306,7 @@ def test_benchmark_training_configs_load():
 
     bench = Path(__file__).parents[2] / "benchmarks"
     configs = sorted(bench.glob("learning/*.yaml")) + sorted(bench.glob("suite/*.yaml"))
-    assert len(configs) == 6
+    assert len(configs) == 7
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"

@@ -1,0 +1,46 @@
+"""The imitation loss on a hand-built batch: plain cross-entropy, and its focal form (``il_focal_gamma``)."""
+
+import pytest
+import torch
+import torch.nn.functional as F
+
+from primalctl.config import load_config
+from primalctl.core.observation import ObservationSpec
+from primalctl.errors import ConfigError
+from primalctl.models.config import ModelConfig, TrainConfig
+from primalctl.models.losses import Batch, compute_losses
+from primalctl.models.network import build_network
+
+
+def _batch(spec: ObservationSpec, net, t: int = 3, b: int = 4) -> Batch:
+    g = torch.Generator().manual_seed(1)
+    ones = torch.ones(t, b)
+    return Batch(view=(torch.rand(t, b, *spec.view_shape, generator=g) > 0.7).float(),
+                 goal=torch.rand(t, b, 3, generator=g), valid=torch.ones(t, b, 5), blocking=torch.zeros(t, b),
+                 actions=torch.randint(0, 5, (t, b), generator=g), returns=torch.zeros(t, b), mask=ones,
+                 imitation=ones, state0=net.initial_state(b))
+
+
+@pytest.mark.parametrize("gamma", [0.0, 2.0])
+def test_imitation_loss_is_the_mean_focal_cross_entropy_of_the_expert_actions(gamma):
+    torch.manual_seed(0)
+    spec = ObservationSpec(2, 5, 0)
+    net = build_network(spec, ModelConfig("small"))
+    batch = _batch(spec, net)
+    cfg = load_config(TrainConfig, {"il_focal_gamma": gamma})
+    got = compute_losses(net.forward_sequence, batch, cfg)["imitation"]
+    with torch.no_grad():
+        logits = net.forward_sequence(batch.view, batch.goal, batch.state0, batch.mask).logits
+    p = F.softmax(logits, dim=1).gather(1, batch.actions.flatten()[:, None]).squeeze(1)
+    expected = (-(1 - p) ** gamma * p.log()).mean()
+    assert got.item() == pytest.approx(expected.item(), rel=1e-5)
+    if gamma:  # every factor is below 1, so the focal loss is below the cross-entropy, and still has a gradient
+        plain = compute_losses(net.forward_sequence, batch, load_config(TrainConfig, {}))["imitation"]
+        assert got.item() < plain.item()
+        got.backward()
+        assert any(q.grad is not None and q.grad.abs().sum() > 0 for q in net.parameters())
+
+
+def test_negative_focal_gamma_is_an_error_naming_the_key():
+    with pytest.raises(ConfigError, match="il_focal_gamma: -1.0 must be 0 or more"):
+        load_config(TrainConfig, {"il_focal_gamma": -1.0})
