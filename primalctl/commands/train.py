@@ -114,6 +114,7 @@ def train(
     c = trainer.cfg
     console.print(f"training {'PRIMALc' if c.pred_step else 'PRIMAL'} {c.dim}D, pred_step {c.pred_step}, "
                   f"preset {c.model.preset}, {c.workers} workers, device {trainer.device}; run folder {run_dir}/")
+    console.print(f"worlds: {c.describe_worlds()}")
     if console.is_terminal:
         with Live(console=console, auto_refresh=False, transient=False) as live:
             state = trainer.train(budget, on_update=lambda row: live.update(_view(row), refresh=True))

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-from primalctl.core.generators import check_density
+from primalctl.core.generators import PRIMAL_DENSITY_TRIANGLE, PRIMAL_SIDES, check_density, world_problems
 from primalctl.errors import ConfigError
 
 PRESETS: dict[str, dict[str, int]] = {
@@ -92,6 +92,8 @@ class WorldConfig:
         if self.distribution != "grid":
             p += [f"{k}: only used with distribution: grid (leave it out or set distribution: grid)"
                   for k, v in lists.items() if v]
+            if self.distribution == "uniform":  # the dimension is TrainConfig's to check
+                p += world_problems(2, self.size, self.density, min_size=2)
             return p
         p += [f"{k}: distribution grid needs a non-empty list" for k, v in lists.items() if not v]
         p += [f"sizes: {v} must be at least 2" for v in self.sizes if v < 2]
@@ -110,7 +112,14 @@ class WorldConfig:
                 if 2 * n <= s**dim * (1 - d)]
 
     def fit_problem(self, dim: int) -> str | None:
-        """Why a listed side, density or team takes part in no combination that fits, or None."""
+        """Why the uniform world's team, or a grid's listed side, density or team, fits no world, or None."""
+        if self.distribution == "uniform":
+            free = self.size**dim * (1 - self.density)
+            if self.size < 2 or not 0 <= self.density < 1 or 2 * self.agents <= free:
+                return None
+            return (f"world.agents: {self.agents} agents need about twice as many free cells, and a world of side "
+                    f"{self.size} at density {self.density} has about {int(free)}; use fewer agents, a larger "
+                    "size or a lower density")
         if self.distribution != "grid" or not (self.sizes and self.densities and self.teams):
             return None
         cells = self.cells(dim)
@@ -168,6 +177,20 @@ class TrainConfig:
     # a checkpoint whose weights start this run (fine-tuning, e.g. on your own maps): same dim, pred_step,
     # view and network sizes; the optimizer, counters and learning-rate schedule start afresh
     init: str | None = None
+
+    def describe_worlds(self) -> str:
+        """One line naming where the training worlds come from (printed when training starts)."""
+        w = self.world
+        if self.data:
+            return f"the dataset's, {self.data} (world.distribution {w.distribution} is not used)"
+        if w.distribution == "grid":
+            return (f"grid of {len(w.cells(self.dim))} (side, density, team) combinations: sides "
+                    f"{list(w.sizes)}, densities {list(w.densities)}, teams {list(w.teams)}")
+        if w.distribution == "uniform":
+            return f"uniform, side {w.size}, density {w.density}, {w.agents} agents"
+        left, mode, right = PRIMAL_DENSITY_TRIANGLE
+        return (f"PRIMAL's distribution (sides {', '.join(map(str, PRIMAL_SIDES))}; density {left}-{right}, "
+                f"mode {mode}), {w.agents} agents")
 
     def _check(self) -> list[str]:
         p = []

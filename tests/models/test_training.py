@@ -87,7 +87,7 @@ def test_train_cli_writes_a_loadable_checkpoint_logs_and_curves(tmp_path):
     res = runner.invoke(app, ["train", "--dim", "3", "--pred-step", "1", "--config", str(cfg), "--out", str(out),
                               "--steps", "30", "--device", "cpu"])
     assert res.exit_code == 0, res.output
-    assert "finished" in res.output
+    assert "finished" in res.output and "worlds: uniform, side 6, density 0.1, 3 agents" in res.output
     assert "s: update 1, " in res.output and "agent-steps (" in res.output  # the log line (no terminal here)
     policy = load_policy(out / "checkpoint.pt", dim=3, pred_step=1, device="cpu")
     assert policy.spec.dim == 3 and policy.spec.pred_steps == 1
@@ -293,6 +293,9 @@ def test_grid_distribution_skips_only_the_teams_too_big_for_a_world():
      "world.densities: 0.9 leaves too few free cells"),
     ({"distribution": "grid", "sizes": [10], "teams": [4]}, "world.densities: distribution grid needs"),
     ({"distribution": "uniform", "teams": [4]}, "world.teams: only used with distribution: grid"),
+    ({"distribution": "uniform", "size": 6, "density": 0.2, "agents": 20}, "world.agents: 20 agents need about"),
+    ({"distribution": "uniform", "density": 1.5}, "world.density: density 1.5 is outside"),
+    ({"distribution": "uniform", "size": 1}, "world.size: 1 must be at least 2"),
 ])
 def test_bad_grid_distributions_name_the_key(world, message):
     with pytest.raises(ConfigError, match=message):
