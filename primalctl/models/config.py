@@ -165,6 +165,10 @@ class TrainConfig:
     # share of DAgger episodes acted greedily (argmax over the valid actions, as evaluated) instead of sampled:
     # the greedy policy's own dead ends get labelled too
     dagger_greedy: float = 0.0
+    # when DAgger's expert plans again: "on_deviation" (when the team leaves the last plan; a state on the plan
+    # keeps the tie-breaks of the state the plan was made from) or "every_step" (each label a function of the
+    # state alone, at one expert search per step)
+    dagger_replan: Literal["on_deviation", "every_step"] = "on_deviation"
     # focusing exponent of the imitation loss (focal loss, Lin et al. 2017): -(1 - p)^gamma log p, with p the
     # probability of the expert's action. 0 is plain cross-entropy (PRIMAL); larger values weigh the labels
     # the network still gets wrong (rare "give way" moves) above the many it already predicts

@@ -71,8 +71,9 @@ class ExpertLabeller:
     16 of 1,226 conflicts, benchmarks/learning/conflicts.py.)
     """
 
-    def __init__(self, inflation: float, time_limit: float) -> None:
+    def __init__(self, inflation: float, time_limit: float, every_step: bool = False) -> None:
         self.inflation, self.time_limit = inflation, time_limit
+        self.every_step = every_step  # replan from every state: each label depends on the state alone
         self.plan: np.ndarray | None = None
         self.t = 0
         self.solves = 0
@@ -80,7 +81,8 @@ class ExpertLabeller:
     def label(self, env: MAPFEnv, valid: np.ndarray) -> np.ndarray | None:
         """(N,) expert actions for the current state (``valid``: (N, A) mask), or None when unsolved in time."""
         pos = env.positions
-        if self.plan is None or self.t + 1 >= len(self.plan) or not np.array_equal(self.plan[self.t], pos):
+        if (self.every_step or self.plan is None or self.t + 1 >= len(self.plan)
+                or not np.array_equal(self.plan[self.t], pos)):
             plan = sorted_plan(env.world, pos, self.inflation, self.time_limit)
             self.solves += 1
             if plan is None:
@@ -133,7 +135,8 @@ class Collector:
         slot.env = self._env_for(world, back_rule=not dagger)
         slot.env.reset(options={"world": world})
         slot.imitation = demo is not None or dagger
-        slot.labeller = ExpertLabeller(self.cfg.expert_inflation, self.cfg.expert_time_limit) if dagger else None
+        slot.labeller = ExpertLabeller(self.cfg.expert_inflation, self.cfg.expert_time_limit,
+                                       self.cfg.dagger_replan == "every_step") if dagger else None
         slot.greedy = dagger and bool(self.rng.random() < self.cfg.dagger_greedy)
         slot.expert_paths = demo[1] if demo else None
         slot.expert = paths_to_actions(demo[1]) if demo else None

@@ -181,6 +181,20 @@ def test_dagger_labels_follow_the_plan_and_replan_after_a_deviation():
     np.testing.assert_array_equal(env.positions, [[1, 0]])
 
 
+def test_dagger_labels_replanned_every_step_search_from_each_state():
+    from primalctl.models.rollout import ExpertLabeller
+
+    env, info = _corridor_env([[1, 0]], [[1, 3]])
+    lab = ExpertLabeller(inflation=1.0, time_limit=1.0, every_step=True)
+    right = 3
+    for solves in (1, 2):  # on the plan, and still a fresh search
+        assert lab.label(env, info["valid_actions"]).tolist() == [right] and lab.solves == solves
+        _, _, _, _, info = env.step([right])
+    assert tiny(dagger_replan="every_step").dagger_replan == "every_step"
+    with pytest.raises(ConfigError, match="dagger_replan: 'always' is not one of"):
+        tiny(dagger_replan="always")
+
+
 def test_dagger_labels_a_follow_move_as_standing_still():
     from primalctl.models.rollout import ExpertLabeller
 
