@@ -1,13 +1,16 @@
 """The docs' suite tables from `primalctl eval` results: merge results.json files, print a markdown table.
 
 Usage: python benchmarks/suite/table.py RESULTS.json [RESULTS.json ...] [--baseline RESULTS.json ...]
+       [--versus RESULTS.json ... --versus-label NAME]
 
 Cells are matched on (dim, size, density, agents); a later file's cell replaces an earlier one's. The
 baseline column comes from the cells' own baseline or, with --baseline, from other runs on the same
 instances (same --seed and --episodes give the same worlds; not checked here, so keep them equal).
 Below the table it counts the target cells of issue 5 (side 20 or 40, density up to 0.2, teams up to
 64) where the policy's success is at or above PRIMAL's published rate, so the docs quote a computed
-count, not a hand count.
+count, not a hand count. With --versus (another model's runs on the same instances, e.g. the model before
+fine-tuning), a column of its success, and below the table the cells where the policy does better and worse
+and both means, over the target cells and over all cells the two share.
 """
 
 import argparse
@@ -32,17 +35,20 @@ def main() -> None:
     ap.add_argument("results", nargs="+", type=Path)
     ap.add_argument("--baseline", nargs="*", type=Path, default=[])
     ap.add_argument("--baseline-label", default="ODrM*", help="the baseline column's title (say its settings)")
+    ap.add_argument("--versus", nargs="*", type=Path, default=[], help="another model's results, same instances")
+    ap.add_argument("--versus-label", default="before", help="the --versus column's title")
     args = ap.parse_args()
-    pol, base = cells(args.results), cells(args.baseline)
+    pol, base, vs = cells(args.results), cells(args.baseline), cells(args.versus)
     dims = {key[0] for key in pol}
     if len(dims) > 1:
         raise SystemExit(f"the results mix dimensions {sorted(dims)}; make one table per dimension")
     systems = {c.get("collision_system", "block_both") for c in pol.values()}  # older files: block_both
     if len(systems) > 1:
         raise SystemExit(f"the results mix collision systems {sorted(systems)}; make one table per system")
-    print(f"| side | density | agents | episodes | success | PRIMAL (published) | {args.baseline_label} "
+    versus = f" {args.versus_label} |" if vs else ""
+    print(f"| side | density | agents | episodes | success |{versus} PRIMAL (published) | {args.baseline_label} "
           "| agents on goal | episode length |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|" + ("---|" if vs else ""))
     met = target = 0
     ours, theirs = [], []
     for key in sorted(pol):
@@ -51,8 +57,9 @@ def main() -> None:
         if b is None and key in base:
             b = base[key].get("baseline_success_rate")
         pub = c.get("primal_published_success")
-        print(f"| {c['size']} | {c['density']:.1f} | {c['agents']} | {c['episodes']} | {pct(c['success_rate'])} "
-              f"| {pct(pub)} | {pct(b)} | {pct(c['mean_on_goal_fraction'])} | {c['mean_episode_length']:.0f} |")
+        other = f" {pct(vs[key]['success_rate']) if key in vs else '-'} |" if vs else ""
+        print(f"| {c['size']} | {c['density']:.1f} | {c['agents']} | {c['episodes']} | {pct(c['success_rate'])} |"
+              f"{other} {pct(pub)} | {pct(b)} | {pct(c['mean_on_goal_fraction'])} | {c['mean_episode_length']:.0f} |")
         if c["size"] in (20, 40) and c["density"] <= 0.2 + 1e-9 and c["agents"] <= 64 and pub is not None:
             target += 1
             met += c["success_rate"] >= pub
@@ -64,6 +71,25 @@ def main() -> None:
               f"(PRIMAL published: {pct(sum(theirs) / target)})")
     else:
         print("\nno target cells with a published rate here (PRIMAL published 2D only)")
+    if vs:
+        compare(pol, vs, args.versus_label)
+
+
+def is_target(key) -> bool:
+    _, size, density, agents = key
+    return size in (20, 40) and density <= 0.2 + 1e-9 and agents <= 64
+
+
+def compare(pol: dict, vs: dict, label: str) -> None:
+    """Better / worse cell counts and mean successes against another model, on the cells both have."""
+    for name, keep in (("target cells", is_target), ("all shared cells", lambda key: True)):
+        shared = [k for k in sorted(pol) if k in vs and keep(k)]
+        if not shared:
+            continue
+        a, b = [pol[k]["success_rate"] for k in shared], [vs[k]["success_rate"] for k in shared]
+        better, worse = sum(x > y for x, y in zip(a, b, strict=True)), sum(x < y for x, y in zip(a, b, strict=True))
+        print(f"{name} ({len(shared)}): mean success {pct(sum(a) / len(a))} against {pct(sum(b) / len(b))} "
+              f"({label}); better in {better}, worse in {worse}, equal in {len(shared) - better - worse}")
 
 
 if __name__ == "__main__":
