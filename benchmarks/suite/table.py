@@ -3,9 +3,10 @@
 Usage: python benchmarks/suite/table.py RESULTS.json [RESULTS.json ...] [--baseline RESULTS.json ...]
        [--versus RESULTS.json ... --versus-label NAME]
 
-Cells are matched on (dim, size, density, agents); a later file's cell replaces an earlier one's. The
-baseline column comes from the cells' own baseline or, with --baseline, from other runs on the same
-instances (same --seed and --episodes give the same worlds; not checked here, so keep them equal).
+Each file is an eval's results.json or results.csv. Cells are matched on (dim, size, density, agents); a
+later file's cell replaces an earlier one's. The baseline column comes from the cells' own baseline or,
+with --baseline, from other runs on the same instances (same --seed and --episodes give the same worlds;
+not checked here, so keep them equal).
 Below the table it counts the target cells of issue 5 (side 20 or 40, density up to 0.2, teams up to
 64) where the policy's success is at or above PRIMAL's published rate, so the docs quote a computed
 count, not a hand count. With --versus (another model's runs on the same instances, e.g. the model before
@@ -14,14 +15,37 @@ and both means, over the target cells and over all cells the two share.
 """
 
 import argparse
+import csv
 import json
 from pathlib import Path
+
+
+def _number(text: str):
+    if text == "":
+        return None
+    try:
+        return int(text)
+    except ValueError:
+        try:
+            return float(text)
+        except ValueError:
+            return text
+
+
+def read_cells(path: Path) -> list[dict]:
+    """The cells of an eval's results.json, or of its results.csv (also the docs' raw CSVs)."""
+    if not path.is_file():
+        raise SystemExit(f"{path}: no such file; pass an eval's results.json or results.csv")
+    if path.suffix == ".csv":
+        with path.open(newline="") as f:
+            return [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    return json.loads(path.read_text())
 
 
 def cells(paths):
     out = {}
     for path in paths:
-        for c in json.loads(Path(path).read_text()):
+        for c in read_cells(Path(path)):
             out[(c["dim"], c["size"], round(c["density"], 3), c["agents"])] = c
     return out
 

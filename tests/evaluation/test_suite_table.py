@@ -30,3 +30,13 @@ def test_counts_target_cells_and_compares_with_another_model(tmp_path):
     assert "published success: 1 of 2; mean success over them 75%" in out
     assert "target cells (2): mean success 75% against 50% (shipped); better in 1, worse in 0, equal in 1" in out
     assert "all shared cells (3): mean success 70% against 63% (shipped); better in 1, worse in 1, equal in 1" in out
+
+
+def test_reads_results_csv_and_names_a_missing_file(tmp_path):
+    rows = [_cell(20, 0.0, 4, 0.75, 1.0)]
+    csv_path = tmp_path / "results.csv"
+    csv_path.write_text(",".join(rows[0]) + "\n" + ",".join(str(v) for v in rows[0].values()) + "\n")
+    out = subprocess.run([sys.executable, str(SCRIPT), str(csv_path)], capture_output=True, text=True, check=True)
+    assert "| 20 | 0.0 | 4 | 20 | 75% | 100% |" in out.stdout
+    res = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path / "none.json")], capture_output=True, text=True)
+    assert res.returncode != 0 and "none.json: no such file" in res.stderr and "Traceback" not in res.stderr
