@@ -84,7 +84,7 @@ def main() -> None:
         other = f" {pct(vs[key]['success_rate']) if key in vs else '-'} |" if vs else ""
         print(f"| {c['size']} | {c['density']:.1f} | {c['agents']} | {c['episodes']} | {pct(c['success_rate'])} |"
               f"{other} {pct(pub)} | {pct(b)} | {pct(c['mean_on_goal_fraction'])} | {c['mean_episode_length']:.0f} |")
-        if c["size"] in (20, 40) and c["density"] <= 0.2 + 1e-9 and c["agents"] <= 64 and pub is not None:
+        if is_target(key) and pub is not None:
             target += 1
             met += c["success_rate"] >= pub
             ours.append(c["success_rate"])

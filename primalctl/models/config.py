@@ -67,6 +67,11 @@ class LossWeights:
     imitation: float = 1.0
 
 
+def _fits(side: int, density: float, team: int, dim: int) -> bool:
+    """Whether a team fits a random world: at most about half of its free cells."""
+    return 2 * team <= side**dim * (1 - density)
+
+
 @dataclass(frozen=True)
 class WorldConfig:
     """Training worlds: PRIMAL's distribution, uniform random worlds, a grid of them, or a dataset's (--data).
@@ -108,18 +113,16 @@ class WorldConfig:
     def cells(self, dim: int) -> list[tuple[int, float, int]]:
         """The grid's (side, density, team) combinations whose team fits its world (at most about half of the
         free cells), the ones ``grid`` draws from; like PRIMAL's test grid, which skips teams too big for a side."""
-        return [(s, d, n) for s in self.sizes for d in self.densities for n in self.teams
-                if 2 * n <= s**dim * (1 - d)]
+        return [(s, d, n) for s in self.sizes for d in self.densities for n in self.teams if _fits(s, d, n, dim)]
 
     def fit_problem(self, dim: int) -> str | None:
         """Why the uniform world's team, or a grid's listed side, density or team, fits no world, or None."""
         if self.distribution == "uniform":
-            free = self.size**dim * (1 - self.density)
-            if self.size < 2 or not 0 <= self.density < 1 or 2 * self.agents <= free:
-                return None
+            if self.size < 2 or not 0 <= self.density < 1 or _fits(self.size, self.density, self.agents, dim):
+                return None  # a bad size or density has its own message
             return (f"world.agents: {self.agents} agents need about twice as many free cells, and a world of side "
-                    f"{self.size} at density {self.density} has about {int(free)}; use fewer agents, a larger "
-                    "size or a lower density")
+                    f"{self.size} at density {self.density} has about {int(self.size**dim * (1 - self.density))}; "
+                    "use fewer agents, a larger size or a lower density")
         if self.distribution != "grid" or not (self.sizes and self.densities and self.teams):
             return None
         cells = self.cells(dim)

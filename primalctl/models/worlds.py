@@ -28,6 +28,7 @@ class WorldSource:
 
     def __init__(self, cfg: TrainConfig) -> None:
         self.cfg = cfg
+        self.cells = cfg.world.cells(cfg.dim)  # grid: the combinations drawn from, fixed for the run
         self.worlds: list[World] = []
         self.solutions: dict[int, np.ndarray] = {}
         if cfg.data:
@@ -53,8 +54,7 @@ class WorldSource:
         if w.distribution == "primal":
             return primal_world(rng, self.cfg.dim, w.agents)
         if w.distribution == "grid":
-            cells = w.cells(self.cfg.dim)
-            size, density, team = cells[int(rng.integers(len(cells)))]
+            size, density, team = self.cells[int(rng.integers(len(self.cells)))]
             return random_world(rng, self.cfg.dim, size, density, team)
         return random_world(rng, self.cfg.dim, w.size, w.density, w.agents)
 
