@@ -31,13 +31,17 @@ def spec_of(cfg: TrainConfig) -> ObservationSpec:
 
 
 def save_checkpoint(path: Path, *, net: PrimalNet, optimizer: torch.optim.Optimizer | None, cfg: TrainConfig,
-                    counters: dict[str, Any], rng: dict[str, Any] | None = None) -> None:
+                    counters: dict[str, Any], rng: dict[str, Any] | None = None,
+                    ema: tuple[dict[str, torch.Tensor], int] | None = None) -> None:
+    """``ema``: the weight average's state dict and the number of updates averaged (TrainConfig.ema_decay)."""
     payload = {
         "format": FORMAT, "format_version": FORMAT_VERSION, "primalctl_version": __version__,
         "config": to_dict(cfg), "obs_spec": net.spec.to_dict(), "model": net.state_dict(),
         "optimizer": optimizer.state_dict() if optimizer is not None else None,
         "counters": dict(counters), "rng": rng or {},
     }
+    if ema is not None:
+        payload["ema"], payload["ema_updates"] = ema
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     torch.save(payload, tmp)
     os.replace(tmp, path)
@@ -59,8 +63,9 @@ def read_checkpoint(path: str | Path) -> dict[str, Any]:
 
 
 def network_from(payload: dict[str, Any], *, dim: int | None = None, pred_step: int | None = None,
-                 what: str = "the checkpoint") -> tuple[PrimalNet, TrainConfig]:
-    """Rebuild the network of a checkpoint payload, checked against the requested dim / pred_step."""
+                 what: str = "the checkpoint", averaged: bool = True) -> tuple[PrimalNet, TrainConfig]:
+    """Rebuild the network of a checkpoint payload, checked against the requested dim / pred_step; with the
+    weight average (``ema_decay``) where the payload has one and ``averaged``, else the training weights."""
     config = payload["config"]
     if "layer_norm" not in config.get("model", {"layer_norm": 0}):  # written before the switch existed
         config = {**config, "model": {**config["model"], "layer_norm": 0}}
@@ -74,7 +79,7 @@ def network_from(payload: dict[str, Any], *, dim: int | None = None, pred_step: 
         raise ConfigError(f"{what}: its observation spec {saved} disagrees with its config")
     net = build_network(spec, cfg.model)
     try:
-        net.load_state_dict(payload["model"])
+        net.load_state_dict(payload["ema"] if averaged and payload.get("ema") is not None else payload["model"])
     except RuntimeError as exc:
         raise CheckpointError(f"{what}: weights do not fit the network ({str(exc).splitlines()[0][:120]})") from exc
     return net, cfg
@@ -82,8 +87,13 @@ def network_from(payload: dict[str, Any], *, dim: int | None = None, pred_step: 
 
 def export_model(src: str | Path, dst: str | Path) -> Path:
     """A small inference-only copy of a checkpoint (weights, config, spec, counters; no optimizer state),
-    e.g. to ship as ``primalctl/models/shipped/primal-<dim>d-pred<N>.pt``."""
+    e.g. to ship as ``primalctl/models/shipped/primal-<dim>d-pred<N>.pt``. Where the run kept a weight
+    average, the copy's weights are the average (what eval uses) and the training weights are dropped."""
     payload = read_checkpoint(src)
+    if payload.get("ema") is not None:
+        payload["model"] = payload["ema"]
+    payload.pop("ema", None)
+    payload.pop("ema_updates", None)
     payload["optimizer"] = None
     payload["rng"] = {}
     payload["exported_from"] = str(src)

@@ -176,6 +176,10 @@ class TrainConfig:
     # probability of the expert's action. 0 is plain cross-entropy (PRIMAL); larger values weigh the labels
     # the network still gets wrong (rare "give way" moves) above the many it already predicts
     il_focal_gamma: float = 0.0
+    # exponential moving average of the weights (Polyak averaging), updated after every gradient step:
+    # ema = decay * ema + (1 - decay) * weights. 0 is off. When on, checkpoints carry the average beside the
+    # training weights, and eval, export and --init use the average (resume continues both)
+    ema_decay: float = 0.0
     expert_time_limit: float = 2.0  # online expert, when no dataset is given
     expert_inflation: float = 2.0
     seed: int = 0
@@ -209,6 +213,8 @@ class TrainConfig:
             p.append(f"lr: {self.lr} must be positive")
         p += [f"{k}: {getattr(self, k)} must be 0 or more" for k in ("lr_adapt_coeff", "il_focal_gamma")
               if getattr(self, k) < 0]
+        if not 0 <= self.ema_decay < 1:
+            p.append(f"ema_decay: {self.ema_decay} must be in [0, 1) (0 turns the weight average off)")
         if not 0 < self.gamma <= 1:
             p.append(f"gamma: {self.gamma} must be in (0, 1]")
         p += [f"{k}: {getattr(self, k)} must be in [0, 1]" for k in ("il_prob", "dagger_greedy")

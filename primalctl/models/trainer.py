@@ -111,7 +111,7 @@ class Trainer:
         self._il_debt = 0.0  # imitation episodes owed to keep their share at il_prob (fractional part)
         payload = read_checkpoint(self.run_dir / "checkpoint.pt") if resume else None
         if payload is not None:
-            self.net, self.cfg = network_from(payload, what=str(self.run_dir / "checkpoint.pt"))
+            self.net, self.cfg = network_from(payload, what=str(self.run_dir / "checkpoint.pt"), averaged=False)
             self.state.counters.update(payload["counters"])
         else:
             self.cfg = replace(cfg, model=cfg.model.resolved())  # checkpoints keep every size explicitly
@@ -119,6 +119,7 @@ class Trainer:
             self.net = _initial_network(self.cfg)
         self.net.to(self.device)
         self.optimizer = self._optimizer()
+        self.ema = self._average(payload)
         self.rng = np.random.default_rng([self.cfg.seed, self.rank])
         self.actor = TeamActor(self.net, self.cfg.pred_step, self.cfg.prediction, self.device,
                                seed=self.cfg.seed * 1000 + self.rank)
@@ -138,6 +139,17 @@ class Trainer:
         cls = torch.optim.NAdam if self.cfg.optimizer == "nadam" else torch.optim.Adam
         return cls(self.net.parameters(), lr=self.cfg.lr)
 
+    def _average(self, payload: dict[str, Any] | None) -> torch.optim.swa_utils.AveragedModel | None:
+        """The weights' exponential moving average (``ema_decay``), continued from ``payload`` when resuming."""
+        if self.cfg.ema_decay <= 0:
+            return None
+        ema = torch.optim.swa_utils.AveragedModel(
+            self.net, multi_avg_fn=torch.optim.swa_utils.get_ema_multi_avg_fn(self.cfg.ema_decay))
+        if payload is not None and payload.get("ema") is not None:
+            ema.module.load_state_dict(payload["ema"])
+            ema.n_averaged.fill_(int(payload.get("ema_updates", 1)))
+        return ema
+
     def _restore(self, payload: dict[str, Any]) -> None:
         if payload.get("optimizer"):
             self.optimizer.load_state_dict(payload["optimizer"])
@@ -155,7 +167,8 @@ class Trainer:
         rng = {"numpy": self.rng.bit_generator.state, "torch": torch.get_rng_state(),
                "actor": self.actor.generator.get_state()}
         save_checkpoint(self.run_dir / "checkpoint.pt", net=self.net, optimizer=self.optimizer, cfg=self.cfg,
-                        counters=self.state.counters, rng=rng)
+                        counters=self.state.counters, rng=rng,
+                        ema=None if self.ema is None else (self.ema.module.state_dict(), int(self.ema.n_averaged)))
 
     def lr(self) -> float:
         return self.cfg.lr / math.sqrt(1.0 + self.cfg.lr_adapt_coeff * self.state.counters["episodes"])
@@ -169,6 +182,8 @@ class Trainer:
         losses["total"].backward()
         grad_norm = torch.nn.utils.clip_grad_norm_(self.net.parameters(), self.cfg.grad_clip)
         self.optimizer.step()
+        if self.ema is not None:
+            self.ema.update_parameters(self.net)
         return losses, float(grad_norm), batch.samples
 
     def _owed_imitation(self, rl_finished: int) -> int:

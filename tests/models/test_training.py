@@ -347,3 +347,40 @@ def test_dagger_labels_do_not_depend_on_agent_numbering():
             _, info = env.reset()
             labels.append(ExpertLabeller(1.0, 1.0).label(env, info["valid_actions"]))
         np.testing.assert_array_equal(labels[0][perm], labels[1])
+
+
+def test_weight_average_is_the_ema_of_the_trained_weights_and_what_eval_loads(tmp_path):
+    from primalctl.models.checkpoint import export_model
+
+    decay = 0.75
+    tr = Trainer(tiny(seed=3, ema_decay=decay), tmp_path / "run", device="cpu")
+    seen = []
+    for _ in range(3):
+        tr.update()
+        seen.append({k: v.detach().clone() for k, v in tr.net.state_dict().items()})
+    expected = seen[0]  # the first update copies the weights, then each is averaged in
+    for weights in seen[1:]:
+        expected = {k: decay * expected[k] + (1 - decay) * weights[k] for k in expected}
+    for k, v in tr.ema.module.state_dict().items():
+        torch.testing.assert_close(v, expected[k])
+    assert not all(torch.equal(v, seen[-1][k]) for k, v in expected.items())  # the average is not the weights
+    tr.save()
+    ckpt = tmp_path / "run" / "checkpoint.pt"
+    payload = read_checkpoint(ckpt)
+    assert payload["ema_updates"] == 3
+    policy = load_policy(ckpt, dim=2, pred_step=0, device="cpu")
+    for k, v in policy.net.state_dict().items():
+        torch.testing.assert_close(v, expected[k])
+    shipped = read_checkpoint(export_model(ckpt, tmp_path / "small.pt"))
+    assert "ema" not in shipped and all(torch.equal(v, payload["ema"][k]) for k, v in shipped["model"].items())
+    again = Trainer(None, tmp_path / "run", device="cpu", resume=True)  # training weights and average both go on
+    for k, v in again.net.state_dict().items():
+        assert torch.equal(v, seen[-1][k])
+    assert int(again.ema.n_averaged) == 3
+    for k, v in again.ema.module.state_dict().items():
+        torch.testing.assert_close(v, expected[k])
+
+
+def test_ema_decay_outside_its_range_is_a_config_error():
+    with pytest.raises(ConfigError, match="ema_decay"):
+        tiny(ema_decay=1.0)
