@@ -16,6 +16,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from primalctl import _native
 from primalctl.config import load_config, to_dict
 from primalctl.core.collision import Occupancy
 from primalctl.core.env_config import EnvConfig
@@ -55,7 +56,7 @@ class MAPFEnv(gym.Env):
         self.copy_obs = copy_obs
         self._fixed_world = self._check_world(world.validate()) if world is not None else None
         cfg = self.config
-        self.spec_obs = ObservationSpec(cfg.dim, cfg.view_size, cfg.pred_steps)
+        self.spec_obs = ObservationSpec(cfg.dim, cfg.view_size, cfg.pred_steps, cfg.heuristic)
         self.observer = Observer(self.spec_obs, cfg.num_agents)
         n = cfg.num_agents
         self.observation_space = spaces.Dict({
@@ -90,6 +91,10 @@ class MAPFEnv(gym.Env):
         self.goal_owner = self.grid.new_cell_map()
         self.goal_owner.ravel()[self.goal_cells] = np.arange(1, world.num_agents + 1, dtype=np.int32)
         self.prev_cells = self.occ.cells.copy()
+        self.goal_dist = None  # (N, volume) shortest distances to each agent's goal, for the heuristic channels
+        if self.config.heuristic:
+            self.goal_dist = np.empty((world.num_agents, self.grid.volume), dtype=np.int32)
+            _native.goal_distances(self.grid.blocked, self.grid.pad, self.goal_cells, self.goal_dist)
         self.steps = 0
 
     # -- gymnasium API ---------------------------------------------------------------------------------
@@ -143,6 +148,8 @@ class MAPFEnv(gym.Env):
         if self.config.pred_steps:  # until predictions are given, the maps show agents standing still
             still = np.repeat(self.occ.cells[:, None], self.config.pred_steps, axis=1)
             self.observer.mark(self.occ, still, 4)
+        if self.goal_dist is not None:
+            self.observer.heuristic(self.occ, self.occ.cells, self.goal_dist)
 
     def _obs(self) -> dict:
         view, goal = self.observer.view, self.observer.goal

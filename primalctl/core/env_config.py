@@ -29,6 +29,8 @@ class EnvConfig:
     view_size: int = 11
     max_steps: int = 256
     pred_steps: int = 0
+    # 2*dim extra view channels: where each move lies on a shortest path to the own goal (DHC, PRIMAL2)
+    heuristic: bool = False
     training: bool = False
     blocking: bool = False
     blocking_threshold: int = 10

@@ -3,7 +3,9 @@
 View channels (binary, side V = ``view_size``, centred on the agent, V x V in 2D, V x V x V in 3D):
   0 obstacles (outside the world counts as obstacle), 1 other agents, 2 other agents' goals, 3 own goal
   (projected onto the view border along the direction to the goal when it lies outside the view),
-  4 .. 4+K-1 prediction maps (PRIMALc): other agents' predicted cells at prediction steps 1..K.
+  4 .. 4+K-1 prediction maps (PRIMALc): other agents' predicted cells at prediction steps 1..K,
+  then, with ``heuristic`` (as in DHC and PRIMAL2, not in PRIMAL), 2*D channels, one per move action in
+  action order: 1 at every view cell where that move lies on a shortest path to the own goal.
 Goal vector: unit direction to the own goal (D numbers, zeros on the goal) and the Euclidean distance.
 Valid actions: stay always; a move is valid unless it enters an obstacle, leaves the map, enters a cell
 another agent stands on, or (training only) returns to the cell the agent left on the previous step.
@@ -30,10 +32,16 @@ class ObservationSpec:
     dim: int
     view_size: int
     pred_steps: int = 0
+    heuristic: bool = False
+
+    @property
+    def heuristic_channel(self) -> int:
+        """The first heuristic channel (after the prediction maps)."""
+        return BASE_CHANNELS + self.pred_steps
 
     @property
     def channels(self) -> int:
-        return BASE_CHANNELS + self.pred_steps
+        return BASE_CHANNELS + self.pred_steps + (2 * self.dim if self.heuristic else 0)
 
     @property
     def view_shape(self) -> tuple[int, ...]:
@@ -48,7 +56,14 @@ class ObservationSpec:
         return action_count(self.dim)
 
     def to_dict(self) -> dict:
-        return {"dim": self.dim, "view_size": self.view_size, "pred_steps": self.pred_steps}
+        out = {"dim": self.dim, "view_size": self.view_size, "pred_steps": self.pred_steps}
+        if self.heuristic:  # absent means off: the specs written before heuristic channels existed
+            out["heuristic"] = True
+        return out
+
+    @classmethod
+    def from_dict(cls, d: dict) -> ObservationSpec:
+        return cls(d["dim"], d["view_size"], d["pred_steps"], bool(d.get("heuristic", False)))
 
 
 class Observer:
@@ -68,6 +83,12 @@ class Observer:
         grid = occ.grid
         _native.observe(grid.blocked, grid.pad, self.radius, occ.occ, goal_owner, occ.cells, goal_cells,
                         prev_cells, self.view, self.goal, self.valid)
+
+    def heuristic(self, occ: Occupancy, cells: np.ndarray, goal_dist: np.ndarray) -> None:
+        """Fill the heuristic channels for agents standing at ``cells`` (goal_dist: (N, volume) distances)."""
+        grid = occ.grid
+        _native.heuristic_views(grid.blocked, grid.pad, self.radius, cells, goal_dist, self.view,
+                                self.spec.heuristic_channel)
 
     def mark(self, occ: Occupancy, marks: np.ndarray, first_channel: int) -> None:
         """Rasterise cells ``marks`` (N, K) of every agent into the views of the others, channels first..+K."""

@@ -27,7 +27,7 @@ class CheckpointError(PrimalError):
 
 
 def spec_of(cfg: TrainConfig) -> ObservationSpec:
-    return ObservationSpec(cfg.dim, cfg.world.view_size, cfg.pred_step)
+    return ObservationSpec(cfg.dim, cfg.world.view_size, cfg.pred_step, cfg.world.heuristic)
 
 
 def save_checkpoint(path: Path, *, net: PrimalNet, optimizer: torch.optim.Optimizer | None, cfg: TrainConfig,
@@ -74,7 +74,7 @@ def network_from(payload: dict[str, Any], *, dim: int | None = None, pred_step: 
     if dim is not None or pred_step is not None:
         check_matches(saved, saved["dim"] if dim is None else dim,
                       saved["pred_steps"] if pred_step is None else pred_step, what)
-    spec = ObservationSpec(saved["dim"], saved["view_size"], saved["pred_steps"])
+    spec = ObservationSpec.from_dict(saved)
     if spec != spec_of(cfg):
         raise ConfigError(f"{what}: its observation spec {saved} disagrees with its config")
     net = build_network(spec, cfg.model)

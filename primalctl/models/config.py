@@ -90,6 +90,9 @@ class WorldConfig:
     teams: tuple[int, ...] = ()
     max_steps: int = 256
     view_size: int = 11
+    # heuristic channels (DHC, PRIMAL2; not in PRIMAL): 2*dim more view channels marking, per move, the cells
+    # from which that move lies on a shortest path to the own goal
+    heuristic: bool = False
 
     def _check(self) -> list[str]:
         p = []

@@ -53,8 +53,11 @@ class MirrorObserver:
             back = (cells[moved, None] + offs[None, :]) == real[moved, None]
             rows, acts = np.nonzero(back)
             obs.valid[moved[rows], acts] = 1
-        if obs.view.shape[1] > BASE_CHANNELS:  # neighbours standing still in every prediction channel
-            obs.view[:, BASE_CHANNELS:] = obs.view[:, 1:2]
+        spec = env.spec_obs
+        if spec.pred_steps:  # neighbours standing still in every prediction channel
+            obs.view[:, BASE_CHANNELS:spec.heuristic_channel] = obs.view[:, 1:2]
+        if env.goal_dist is not None:  # the heuristic channels seen from the mirror cells
+            obs.heuristic(occ, cells, env.goal_dist)
         return obs.view, obs.goal, obs.valid
 
 

@@ -124,6 +124,7 @@ class Collector:
         the previous position, which the observation does not show."""
         w = self.cfg.world
         return MAPFEnv(world=world, view_size=w.view_size, max_steps=w.max_steps, pred_steps=self.cfg.pred_step,
+                       heuristic=w.heuristic,
                        training=back_rule, blocking=True, copy_obs=False)
 
     def _start(self, slot: Slot, imitation: bool = False) -> None:

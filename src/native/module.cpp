@@ -173,6 +173,31 @@ void distance_map_py(Arr<const uint8_t> blocked, int64_t pad, int64_t src, Arr<i
     ws.distance_map(src, out.data());
 }
 
+void goal_distances_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> goals, Arr<int32_t> out) {
+    Grid g = make_grid(blocked, pad);
+    const int64_t n = static_cast<int64_t>(goals.size());
+    require_size(out, n * g.volume, "out");
+    require_cells(g, goals.data(), n, "goals");
+    nb::gil_scoped_release release;
+    BfsWorkspace ws(g);
+    for (int64_t i = 0; i < n; ++i) ws.distance_map(goals.data()[i], out.data() + i * g.volume);
+}
+
+void heuristic_views_py(Arr<const uint8_t> blocked, int64_t pad, int64_t radius, Arr<const int64_t> cells,
+                        Arr<const int32_t> dist, Arr<uint8_t> view, int64_t ch0) {
+    Grid g = make_grid(blocked, pad);
+    ViewGeometry v(g, radius);
+    const int64_t n = static_cast<int64_t>(cells.size());
+    require_size(dist, n * g.volume, "distance maps");
+    require_cells(g, cells.data(), n, "cells");
+    if (n == 0) return;
+    const int64_t channels = static_cast<int64_t>(view.size()) / (n * v.cells);
+    require_size(view, n * channels * v.cells, "view");
+    if (ch0 < 0 || ch0 + 2 * g.ndim > channels) throw std::invalid_argument("heuristic channels do not fit the view buffer");
+    nb::gil_scoped_release release;
+    heuristic_views(g, v, n, cells.data(), dist.data(), view.data(), channels, ch0);
+}
+
 }  // namespace
 
 NB_MODULE(_native, m) {
@@ -187,6 +212,8 @@ NB_MODULE(_native, m) {
     m.def("label_components", &label_components_py, "Connected components of the free cells.");
     m.def("pair_distances", &pair_distances_py, "Shortest distances between paired cells (-1 if unreachable).");
     m.def("distance_map", &distance_map_py, "Distances from one cell to every cell (-1 if unreachable).");
+    m.def("goal_distances", &goal_distances_py, "Distance maps (n x volume) to each goal (-1 if unreachable).");
+    m.def("heuristic_views", &heuristic_views_py, "Fill the heuristic channels (moves on a shortest path to the goal).");
 #ifdef PRIMALCTL_WITH_EXPERT
     bind_expert(m);
 #endif

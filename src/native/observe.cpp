@@ -141,4 +141,26 @@ void blocking(const Grid& g, const ViewGeometry& v, const int32_t* occ, int64_t 
     }
 }
 
+void heuristic_views(const Grid& g, const ViewGeometry& v, int64_t n, const int64_t* cells, const int32_t* dist,
+                     uint8_t* view, int64_t channels, int64_t ch0) {
+    const int64_t side = v.side, vc = v.cells, moves = 2 * g.ndim;
+    std::vector<int64_t> offs;
+    for (int64_t a = 1; a <= moves; ++a) offs.push_back(g.action_offset(a));
+    for (int64_t i = 0; i < n; ++i) {
+        const int32_t* d = dist + i * g.volume;
+        uint8_t* ch = view + (i * channels + ch0) * vc;
+        std::memset(ch, 0, static_cast<size_t>(moves * vc));
+        for (size_t r = 0; r < v.row_offsets.size(); ++r) {
+            const int64_t base = cells[i] + v.row_offsets[r];
+            const int64_t o = static_cast<int64_t>(r) * side;
+            for (int64_t k = 0; k < side; ++k) {
+                const int32_t here = d[base + k];
+                if (here <= 0) continue;  // blocked, unreachable, or the goal: a free cell's neighbours are in the grid
+                for (int64_t a = 0; a < moves; ++a)
+                    ch[a * vc + o + k] = d[base + k + offs[static_cast<size_t>(a)]] == here - 1;
+            }
+        }
+    }
+}
+
 }  // namespace primalctl

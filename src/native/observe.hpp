@@ -40,4 +40,11 @@ void mark_views(const Grid& g, const ViewGeometry& v, int64_t n, const int64_t* 
 void blocking(const Grid& g, const ViewGeometry& v, const int32_t* occ, int64_t n, const int64_t* cells,
               const int64_t* goals, int64_t threshold, uint8_t* out);
 
+// Heuristic channels (as in DHC and PRIMAL2, not in PRIMAL): for every agent i and every cell c of its view
+// from which i's goal is reachable, channel ch0 + a - 1 (a = 1 .. 2*ndim, the move actions) is 1 when the
+// move a from c lies on a shortest path to i's goal: dist_i[c + offset(a)] == dist_i[c] - 1. Blocked and
+// unreachable cells (dist -1) and the goal itself are 0 in every heuristic channel. dist: n x volume.
+void heuristic_views(const Grid& g, const ViewGeometry& v, int64_t n, const int64_t* cells, const int32_t* dist,
+                     uint8_t* view, int64_t channels, int64_t ch0);
+
 }  // namespace primalctl

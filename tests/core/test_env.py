@@ -254,3 +254,60 @@ def test_collision_system_reaches_the_environment():
         env.reset()
         env.step(np.array([3, 4]))  # both move into the middle cell
         assert (env.positions != world.starts).any(axis=1).tolist() == moved
+
+
+def test_heuristic_channels_mark_the_moves_on_shortest_paths_cell_by_cell():
+    world = world_from_ascii("""
+    A.#.
+    ..#a
+    ....
+    """)
+    env = MAPFEnv(world=world, view_size=3, heuristic=True)
+    assert env.observation_space["view"].shape == (1, 8, 3, 3)
+    obs, _ = env.reset()
+    h = obs["view"][0, 4:]  # distances to a (1, 3): (0, 0) 6, (0, 1) 5, (1, 0) 5, (1, 1) 4, (2, 1) 3
+    np.testing.assert_array_equal(h[DOWN - 1], [[0, 0, 0], [0, 1, 1], [0, 1, 1]])
+    np.testing.assert_array_equal(h[RIGHT - 1], [[0, 0, 0], [0, 1, 0], [0, 1, 0]])
+    assert h[UP - 1].sum() == 0 and h[LEFT - 1].sum() == 0  # nothing leads up or left, padding never marks
+    assert MAPFEnv(world=world, view_size=3).reset()[0]["view"].shape == (1, 4, 3, 3)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_heuristic_channels_at_the_centre_are_the_moves_that_shorten_the_distance(dim):
+    from primalctl.core.generators import random_world
+
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        world = random_world(rng, dim, 7, 0.25, 3)
+        env = MAPFEnv(world=world, view_size=5, heuristic=True, pred_steps=1)
+        obs, _ = env.reset()
+        free = ~world.obstacles
+        for i in range(world.num_agents):
+            dist = _bfs(free, tuple(world.goals[i]))
+            here = dist[tuple(world.starts[i])]
+            for a in range(1, 2 * dim + 1):
+                step = np.zeros(dim, dtype=int)
+                step[(a - 1) // 2] = 1 if a % 2 else -1
+                nxt = tuple(world.starts[i] + step)
+                inside = all(0 <= c < s for c, s in zip(nxt, world.obstacles.shape, strict=True))
+                expected = here > 0 and inside and dist[nxt] == here - 1
+                assert obs["view"][i, 4 + 1 + a - 1][(2,) * dim] == expected
+
+
+def _bfs(free, goal):
+    dist = np.full(free.shape, -1)
+    dist[goal] = 0
+    frontier = [goal]
+    while frontier:
+        nxt = []
+        for c in frontier:
+            for axis in range(free.ndim):
+                for s in (1, -1):
+                    n = list(c)
+                    n[axis] += s
+                    n = tuple(n)
+                    if all(0 <= x < m for x, m in zip(n, free.shape, strict=True)) and free[n] and dist[n] < 0:
+                        dist[n] = dist[c] + 1
+                        nxt.append(n)
+        frontier = nxt
+    return dist

@@ -88,3 +88,29 @@ def test_imitation_collection_releases_its_mirrors():
     segs, stats = collector.collect_imitation(5)
     assert len(stats) == 5 and all(s.imitation for s in segs)
     assert actor._mirrors == {}
+
+
+def test_mirror_heuristic_channels_are_seen_from_the_predicted_cell():
+    from primalctl.core.world import World
+    from primalctl.models.prediction import MirrorObserver
+
+    world = world_from_ascii("""
+    A..#..
+    ...#.a
+    ......
+    B....b
+    """)
+    env = MAPFEnv(world=world, view_size=5, pred_steps=2, heuristic=True)
+    env.reset()
+    spec = env.spec_obs
+    assert spec.channels == 4 + 2 + 4 and spec.heuristic_channel == 6
+    moved = env.occ.cells.copy()
+    moved[0] += env.grid.strides[1]  # A one step right, in its mirror
+    view, _, _ = MirrorObserver(env).observe(env, moved)
+    there = World(world.obstacles, np.array([[0, 1], [3, 0]]), world.goals)
+    probe = MAPFEnv(world=there, view_size=5, pred_steps=2, heuristic=True)
+    expected = probe.reset()[0]["view"]
+    np.testing.assert_array_equal(view[0, 6:], expected[0, 6:])  # heuristic channels from (0, 1)
+    np.testing.assert_array_equal(view[0, 4], view[0, 1])  # prediction channels: neighbours standing still
+    np.testing.assert_array_equal(view[1, 6:], expected[1, 6:])  # B did not move
+    assert view[0, 6:].any()

@@ -5,6 +5,7 @@ import shutil
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import torch
 import yaml
@@ -384,3 +385,19 @@ def test_weight_average_is_the_ema_of_the_trained_weights_and_what_eval_loads(tm
 def test_ema_decay_outside_its_range_is_a_config_error():
     with pytest.raises(ConfigError, match="ema_decay"):
         tiny(ema_decay=1.0)
+
+
+def test_heuristic_channels_train_checkpoint_and_evaluate(tmp_path):
+    from primalctl.core.generators import random_world
+    from primalctl.evaluation.runner import run_episode
+
+    cfg = tiny(pred_step=1, world={**TINY["world"], "heuristic": True})
+    tr = Trainer(cfg, tmp_path / "run", device="cpu")
+    assert tr.net.spec.channels == 4 + 1 + 4
+    tr.train(Budget(steps=40))
+    payload = read_checkpoint(tmp_path / "run" / "checkpoint.pt")
+    assert payload["obs_spec"] == {"dim": 2, "view_size": 5, "pred_steps": 1, "heuristic": True}
+    policy = load_policy(tmp_path / "run" / "checkpoint.pt", dim=2, pred_step=1, device="cpu")
+    world = random_world(np.random.default_rng(0), 2, 6, 0.1, 3)
+    rec = run_episode(policy, world, 20, pred_steps=1)  # the environment follows the network's channels
+    assert rec.steps >= 1
