@@ -34,7 +34,8 @@ class ModelPolicy:
         self.source = source
         self.actor = TeamActor(self.net, cfg.pred_step, cfg.prediction, device, seed=seed, bf16=bf16)
         self.state = None
-        self.name = ("PRIMALc" if cfg.pred_step else "PRIMAL") + f" ({Path(source).name or 'model'})"
+        extra = " + heuristic channels" if self.spec.heuristic else ""
+        self.name = ("PRIMALc" if cfg.pred_step else "PRIMAL") + extra + f" ({Path(source).name or 'model'})"
 
     def env_kwargs(self) -> dict:
         """Keywords for MAPFEnv that match what the network was trained on."""

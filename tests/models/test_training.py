@@ -398,6 +398,7 @@ def test_heuristic_channels_train_checkpoint_and_evaluate(tmp_path):
     payload = read_checkpoint(tmp_path / "run" / "checkpoint.pt")
     assert payload["obs_spec"] == {"dim": 2, "view_size": 5, "pred_steps": 1, "heuristic": True}
     policy = load_policy(tmp_path / "run" / "checkpoint.pt", dim=2, pred_step=1, device="cpu")
+    assert policy.name.startswith("PRIMALc + heuristic channels")
     world = random_world(np.random.default_rng(0), 2, 6, 0.1, 3)
     rec = run_episode(policy, world, 20, pred_steps=1)  # the environment follows the network's channels
     assert rec.steps >= 1
