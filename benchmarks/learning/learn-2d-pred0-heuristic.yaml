@@ -1,5 +1,6 @@
-# Learning check (issue 4) with heuristic channels (world.heuristic: not in PRIMAL; DHC and PRIMAL2 add them):
-# otherwise learn-2d-pred0.yaml. 2D, 10x10 at 10% density, 4 agents, small preset, 30 CPU minutes.
+# Learning check (issue 4) with heuristic channels (world.heuristic: not in PRIMAL; DHC and PRIMAL2 add them),
+# every DAgger episode greedy and a weight average (ema_decay); otherwise learn-2d-pred0.yaml.
+# 2D, 10x10 at 10% density, 4 agents, small preset, 30 CPU minutes.
 dim: 2
 pred_step: 0
 workers: 16
@@ -8,7 +9,7 @@ lr: 0.001
 grad_clip: 40.0
 il_prob: 1.0
 il_mode: dagger
-dagger_greedy: 0.5
+dagger_greedy: 1.0
 expert_inflation: 1.0
 expert_time_limit: 1.0
 ema_decay: 0.995

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The learning check of docs/results.md: train for 30 minutes on one thread, then evaluate on 100 fresh
-# worlds (seed 12345). Usage: benchmarks/learning/run.sh 2|3 0|2 [OUT]   (run from the repository root)
+# worlds (seed 12345). Usage: benchmarks/learning/run.sh 2|3 0|2 [OUT [VARIANT]]  (run from the repository root;
+# VARIANT picks learn-<dim>d-pred<N>-VARIANT.yaml, e.g. benchmarks/learning/run.sh 2 0 runs/h heuristic)
 set -euo pipefail
-dim=${1:?dimension 2 or 3}; pred=${2:?pred_step 0 or 2}; out=${3:-runs/learn-${dim}d-pred${pred}}
+dim=${1:?dimension 2 or 3}; pred=${2:?pred_step 0 or 2}; out=${3:-runs/learn-${dim}d-pred${pred}}; variant=${4:+-$4}
 here=$(dirname "$0")
 size=$([ "$dim" = 2 ] && echo 10 || echo 8)
-OMP_NUM_THREADS=1 primalctl train --config "$here/learn-${dim}d-pred${pred}.yaml" --out "$out" --minutes 30 --device cpu
+OMP_NUM_THREADS=1 primalctl train --config "$here/learn-${dim}d-pred${pred}${variant}.yaml" --out "$out" --minutes 30 --device cpu
 OMP_NUM_THREADS=1 primalctl eval --checkpoint "$out/checkpoint.pt" --dim "$dim" --pred-step "$pred" --size "$size" \
   --density 0.1 --agents 4 --episodes 100 --seed 12345 --out "$out/eval"
