@@ -69,12 +69,11 @@ class _Recorder:
 def run_episode(policy: BatchPolicy, world: World, max_steps: int, *, pred_steps: int = 0, view_size: int = 11,
                 keep_paths: bool = False, collision_system: str = "block_both") -> EpisodeRecord:
     """Roll ``policy`` on ``world`` for at most ``max_steps`` steps; a policy with ``env_kwargs()`` (a trained
-    network) sets the view side and heuristic channels it was trained with. ``collision_system``: see
-    docs/collision-model.md."""
+    network) sets every observation keyword it was trained with but ``pred_steps``, which the caller gives and
+    ``policy.reset`` checks. ``collision_system``: see docs/collision-model.md."""
     trained = policy.env_kwargs() if hasattr(policy, "env_kwargs") else {}
-    env = MAPFEnv(world=world, max_steps=max_steps, pred_steps=pred_steps, copy_obs=False,
-                  view_size=trained.get("view_size", view_size), heuristic=trained.get("heuristic", False),
-                  collision_system=collision_system)
+    observation = {"view_size": view_size, **trained, "pred_steps": pred_steps}  # a wrong pred_steps fails at reset
+    env = MAPFEnv(world=world, max_steps=max_steps, copy_obs=False, collision_system=collision_system, **observation)
     obs, info = env.reset(options={"world": world})
     policy.reset(env)
     masked = getattr(policy, "replace_invalid", True)
