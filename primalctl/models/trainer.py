@@ -257,43 +257,58 @@ class Trainer:
         self.log.write(row)
         return row
 
-    def _stop(self, budget: Budget, started: float) -> bool:
-        flag = torch.tensor([1.0 if budget.reached(self.state.counters, time.monotonic() - started) else 0.0])
+    def _stop(self, budget: Budget, started: float, requested: bool = False) -> bool:
+        """Budget spent, or a stop signal on any rank (all ranks then stop after the same update)."""
+        done = requested or budget.reached(self.state.counters, time.monotonic() - started)
+        flag = torch.tensor([1.0 if done else 0.0])
         if self.world_size > 1:
             torch.distributed.all_reduce(flag)
         return bool(flag.item() > 0)
 
     def train(self, budget: Budget, on_update: Callable[[dict[str, Any]], None] | None = None) -> TrainState:
-        """Train until the budget is spent; Ctrl-C or SIGTERM stop it after saving a checkpoint."""
+        """Train until the budget is spent. SIGTERM or Ctrl-C stop it at the end of the update in progress (so
+        the checkpoint and metrics.csv hold the same updates), a second Ctrl-C at once; both save a checkpoint."""
         started = time.monotonic()
         last_save = time.monotonic()
-        previous = _raise_on_sigterm()
+        stop = _StopSignals()
         try:
-            while not self._stop(budget, started):
+            while not self._stop(budget, started, stop.requested):
                 row = self.update()
                 if on_update:
                     on_update(row)
                 if time.monotonic() - last_save > 60 * self.cfg.checkpoint_minutes:
                     self.save()
                     last_save = time.monotonic()
+            self.state.interrupted = stop.requested
         except KeyboardInterrupt:
             self.state.interrupted = True
         finally:
+            stop.restore()
             self.save()
             self.log.close()
             if self.is_main:
                 plot_curves(self.run_dir)
-            if previous is not None:
-                signal.signal(signal.SIGTERM, previous)
         return self.state
 
 
-def _raise_on_sigterm():
-    """Turn SIGTERM into KeyboardInterrupt (so a killed run checkpoints); returns the old handler."""
-    if threading.current_thread() is not threading.main_thread():
-        return None
+class _StopSignals:
+    """While training: SIGTERM or a first SIGINT (Ctrl-C) only ask the loop to stop between updates; a second
+    SIGINT raises KeyboardInterrupt. An interrupt raised inside an update could land after its counters were
+    counted and before its metrics row was written. Outside the main thread signals cannot be caught: no-op."""
 
-    def handler(signum, frame):
-        raise KeyboardInterrupt
+    def __init__(self) -> None:
+        self.requested = False
+        self._previous: dict[int, Any] = {}
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGTERM, signal.SIGINT):
+                self._previous[sig] = signal.signal(sig, self._handle)
 
-    return signal.signal(signal.SIGTERM, handler)
+    def _handle(self, signum, frame) -> None:
+        if self.requested and signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def restore(self) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        self._previous = {}
