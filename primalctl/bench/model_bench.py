@@ -57,13 +57,16 @@ def run_train_bench(device: str = "cpu", updates: int = 3, quick: bool = False,
 
 
 def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density: float, steps: int,
-              device: torch.device, seed: int = 0, bf16: bool = False) -> dict[str, Any]:
-    cfg = load_config(TrainConfig, {"dim": dim, "pred_step": pred, "model": {"preset": preset}})
+              device: torch.device, seed: int = 0, bf16: bool = False, heuristic: bool = False) -> dict[str, Any]:
+    cfg = load_config(TrainConfig, {"dim": dim, "pred_step": pred, "model": {"preset": preset},
+                                    "world": {"heuristic": heuristic}})
     net = build_network(spec_of(cfg), ModelConfig(preset))
     policy = ModelPolicy(net, cfg, device, bf16=bf16)
     world = random_world(np.random.default_rng(seed), dim, size, density, agents)
-    env = MAPFEnv(world=world, pred_steps=pred, copy_obs=False, max_steps=10**6)
+    env = MAPFEnv(world=world, pred_steps=pred, heuristic=heuristic, copy_obs=False, max_steps=10**6)
+    t_reset = time.perf_counter()
     obs, info = env.reset(options={"world": world})
+    t_reset = time.perf_counter() - t_reset
     policy.reset(env)
     times, act_times = [], []
     for _ in range(steps + 1):
@@ -75,21 +78,25 @@ def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density:
         times.append(time.perf_counter() - t0)
         act_times.append(t1 - t0)
     times, act_times = times[1:], act_times[1:]  # the first step warms up
-    return {"dim": dim, "preset": preset, "pred_step": pred, "precision": "bf16" if bf16 else "fp32",
-            "agents": agents, "world": f"{size}^{dim} d{density}",
+    return {"dim": dim, "preset": preset, "pred_step": pred, "heuristic": heuristic,
+            "precision": "bf16" if bf16 else "fp32", "agents": agents, "world": f"{size}^{dim} d{density}",
             "parameters": count_parameters(net), "ms_per_step": 1e3 * statistics.median(times),
-            "inference_ms": 1e3 * statistics.median(act_times), "steps": steps}
+            "inference_ms": 1e3 * statistics.median(act_times), "reset_ms": 1e3 * t_reset, "steps": steps}
 
 
 def run_eval_bench(device: str = "cpu", agents: int = 1000, steps: int = 10, quick: bool = False) -> dict[str, Any]:
     dev = pick_device(device)
-    cases = [(2, "small", 0), (2, "small", 2), (2, "paper", 0), (2, "paper", 2), (3, "small", 0), (3, "small", 2)]
+    # (dim, preset, pred_step, heuristic channels): PRIMAL's observation, then the small 2D models with the
+    # heuristic channels (world.heuristic), whose distance maps and channels the environment adds to reset and step
+    cases = [(2, "small", 0, False), (2, "small", 2, False), (2, "small", 0, True), (2, "small", 2, True),
+             (2, "paper", 0, False), (2, "paper", 2, False), (3, "small", 0, False), (3, "small", 2, False)]
     if quick:
         cases = cases[:2]
     bf16_ok = dev.type == "cuda" or torch.ops.mkldnn._is_mkldnn_bf16_supported()
     rows = []
-    for dim, preset, pred in cases:
+    for dim, preset, pred, heuristic in cases:
         size, density = (160, 0.0) if dim == 2 else (32, 0.1)
         for bf16 in (False, True) if bf16_ok else (False,):
-            rows.append(eval_case(dim, preset, pred, agents, size, density, steps, dev, bf16=bf16))
+            rows.append(eval_case(dim, preset, pred, agents, size, density, steps, dev, bf16=bf16,
+                                  heuristic=heuristic))
     return {"benchmark": "eval", **_meta(dev), "cases": rows, "budget_ms": {"small_pred0": 50, "small_pred2": 150}}

@@ -135,4 +135,5 @@ def bench_eval(
         print_json(result)
         return
     console.print(_cases_table(f"bench eval: {agents} agents ({result['device']})", result["cases"],
-                               ["dim", "preset", "pred_step", "precision", "world", "ms_per_step", "inference_ms"]))
+                               ["dim", "preset", "pred_step", "heuristic", "precision", "world", "reset_ms",
+                                "ms_per_step", "inference_ms"]))

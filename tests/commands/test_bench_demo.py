@@ -52,3 +52,15 @@ def test_eval_bench_json():
     data = json.loads(res.output)
     assert data["benchmark"] == "eval" and data["cases"][0]["agents"] == 20
     assert all(c["ms_per_step"] > 0 for c in data["cases"])
+
+
+def test_eval_bench_times_the_heuristic_channels():
+    # the network is built for the heuristic channels' extra view planes, so a case whose environment
+    # left them out would fail in the first forward pass instead of timing it
+    import torch
+
+    from primalctl.bench.model_bench import eval_case
+
+    row = eval_case(2, "small", 2, 12, 16, 0.1, 2, torch.device("cpu"), heuristic=True)
+    assert row["heuristic"] is True and row["pred_step"] == 2
+    assert row["reset_ms"] > 0 and row["ms_per_step"] >= row["inference_ms"] > 0
