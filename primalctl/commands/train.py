@@ -38,6 +38,8 @@ def _view(row: dict) -> Table:
     t.add_row("updates / episodes",
               f"{row['update']} / {row['episodes']} (RL {row['rl_episodes']}, IL {row['il_episodes']})")
     t.add_row("agent-steps", f"{row['samples']:,} ({row['samples_per_s']:,.0f}/s)")
+    if row.get("expert_cut_episodes"):
+        t.add_row("DAgger episodes cut short (no expert plan in time)", f"{row['expert_cut_episodes']}")
     t.add_row("reward per agent (policy-acted, last 100)", _fmt(row["rl_reward"], ".2f"))
     t.add_row("success rate (policy-acted, last 100)", _fmt(row["success_rate"], ".0%"))
     t.add_row("imitation loss", _fmt(row["loss_imitation"], ".3f"))
@@ -55,7 +57,8 @@ def _line(row: dict) -> str:
     return (f"{row['elapsed_s']:.0f} s: update {row['update']}, {row['episodes']} episodes, "
             f"{row['samples']:,} agent-steps ({row['samples_per_s']:,.0f}/s), "
             f"success {_fmt(row['success_rate'], '.0%')}, imitation loss {_fmt(row['loss_imitation'], '.3f')}, "
-            f"reward {_fmt(row['rl_reward'], '.2f')}")
+            f"reward {_fmt(row['rl_reward'], '.2f')}"
+            + (f", {row['expert_cut_episodes']} DAgger episodes cut short" if row.get("expert_cut_episodes") else ""))
 
 
 def _log_lines(every_s: float):
@@ -121,7 +124,9 @@ def train(
     else:  # a log file: a plain line a minute instead of a live table nobody sees
         state = trainer.train(budget, on_update=_log_lines(LOG_EVERY_S))
     verb = "interrupted" if state.interrupted else "finished"
-    console.print(f"{verb}: {state.counters['episodes']} episodes, {state.counters['samples']:,} agent-steps; "
-                  f"checkpoint {run_dir / 'checkpoint.pt'}, curves {run_dir / 'curves.png'}")
+    cut = state.counters.get("expert_cut_episodes", 0)
+    cut_note = f" ({cut} DAgger episodes cut short: no expert plan within expert_time_limit)" if cut else ""
+    console.print(f"{verb}: {state.counters['episodes']} episodes{cut_note}, {state.counters['samples']:,} "
+                  f"agent-steps; checkpoint {run_dir / 'checkpoint.pt'}, curves {run_dir / 'curves.png'}")
     if state.interrupted:
         raise typer.Exit(130)

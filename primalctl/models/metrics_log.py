@@ -8,7 +8,7 @@ from typing import Any
 
 FIELDS = ["update", "episodes", "samples", "elapsed_s", "samples_per_s", "lr", "rl_reward", "success_rate",
           "episode_length", "loss_total", "loss_value", "loss_policy", "loss_entropy", "loss_valid", "loss_blocking",
-          "loss_imitation", "grad_norm", "il_episodes", "rl_episodes"]
+          "loss_imitation", "grad_norm", "il_episodes", "rl_episodes", "expert_cut_episodes"]
 
 
 class MetricsLog:
@@ -28,17 +28,22 @@ class MetricsLog:
         if not self.enabled:
             return
         new = not self.path.exists()
+        fields = FIELDS if new else self._header()  # a resumed older run keeps its file's columns
         with open(self.path, "a", newline="") as fh:
-            writer = csv.DictWriter(fh, fieldnames=FIELDS, extrasaction="ignore")
+            writer = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
             if new:
                 writer.writeheader()
-            writer.writerow({k: row.get(k, "") for k in FIELDS})
+            writer.writerow({k: row.get(k, "") for k in fields})
         if self._tb is not None:
             step = int(row["samples"])
             for k in FIELDS[3:]:
                 v = row.get(k)
                 if isinstance(v, (int, float)) and v == v:
                     self._tb.add_scalar(f"train/{k}", v, step)
+
+    def _header(self) -> list[str]:
+        with open(self.path, newline="") as fh:
+            return next(csv.reader(fh), None) or FIELDS
 
     def close(self) -> None:
         if self._tb is not None:

@@ -47,6 +47,7 @@ class EpisodeStats:
     success: bool
     length: int
     reward: float  # mean per agent
+    cut: bool = False  # a DAgger episode ended early: the expert found no plan in time
 
 
 def sorted_plan(world, pos: np.ndarray, inflation: float, time_limit: float) -> np.ndarray | None:
@@ -116,7 +117,6 @@ class Collector:
         self.cfg, self.actor, self.source, self.rng = cfg, actor, source, rng
         self.slots = [Slot() for _ in range(cfg.workers)]
         self.mismatches = 0
-        self.unlabelled = 0  # DAgger episodes cut short because the expert found no plan in time
 
     def _env_for(self, world, back_rule: bool = True) -> MAPFEnv:
         """``back_rule``: PRIMAL's training mask, which also forbids stepping back to the cell just left. DAgger
@@ -213,9 +213,8 @@ class Collector:
             if slot.labeller is not None:
                 label = slot.labeller.label(slot.env, step.valid[lo:hi])
                 if label is None:  # the expert found no plan in time: end the episode, keep what it taught
-                    self.unlabelled += 1
                     slot.running = False
-                    stats.append(EpisodeStats(True, False, slot.t, slot.reward))
+                    stats.append(EpisodeStats(True, False, slot.t, slot.reward, cut=True))
                     ended.append(i)
                     continue
                 actions = step.actions[lo:hi]

@@ -51,7 +51,8 @@ class Budget:
 @dataclass
 class TrainState:
     counters: dict[str, Any] = field(default_factory=lambda: {
-        "updates": 0, "episodes": 0, "rl_episodes": 0, "il_episodes": 0, "samples": 0, "elapsed_s": 0.0})
+        "updates": 0, "episodes": 0, "rl_episodes": 0, "il_episodes": 0, "expert_cut_episodes": 0, "samples": 0,
+        "elapsed_s": 0.0})
     recent: deque = field(default_factory=lambda: deque(maxlen=100))  # RL EpisodeStats
     last: dict[str, Any] = field(default_factory=dict)  # the last logged row
     interrupted: bool = False
@@ -230,7 +231,8 @@ class Trainer:
     def _account(self, stats: list[EpisodeStats], samples: int, losses: dict, grad_norm: float,
                  seconds: float) -> dict[str, Any]:
         c = self.state.counters
-        new = torch.tensor([len(stats), samples, sum(s.imitation for s in stats)], dtype=torch.float64)
+        new = torch.tensor([len(stats), samples, sum(s.imitation for s in stats), sum(s.cut for s in stats)],
+                           dtype=torch.float64)
         if self.world_size > 1:
             torch.distributed.all_reduce(new)
         c["updates"] += 1
@@ -238,6 +240,7 @@ class Trainer:
         c["samples"] += int(new[1])
         c["il_episodes"] += int(new[2])
         c["rl_episodes"] = c["episodes"] - c["il_episodes"]
+        c["expert_cut_episodes"] += int(new[3])
         c["elapsed_s"] += seconds
         # episodes the policy acted in: RL ones, and DAgger's imitation ones (its own actions, expert labels)
         acted = self.cfg.il_mode == "dagger"
@@ -246,7 +249,7 @@ class Trainer:
         row = {"update": c["updates"], "episodes": c["episodes"], "samples": c["samples"],
                "elapsed_s": round(c["elapsed_s"], 2), "samples_per_s": int(new[1]) / max(seconds, 1e-9),
                "lr": self.lr(), "grad_norm": grad_norm, "il_episodes": c["il_episodes"],
-               "rl_episodes": c["rl_episodes"],
+               "rl_episodes": c["rl_episodes"], "expert_cut_episodes": c["expert_cut_episodes"],
                "rl_reward": float(np.mean([s.reward for s in recent])) if recent else float("nan"),
                "success_rate": float(np.mean([s.success for s in recent])) if recent else float("nan"),
                "episode_length": float(np.mean([s.length for s in recent])) if recent else float("nan")}

@@ -221,6 +221,39 @@ def test_dagger_training_labels_every_step_with_the_expert(tmp_path):
     assert not tr.collector.slots[0].env.config.training  # the evaluation's mask: no back-move rule
 
 
+def test_dagger_episodes_the_expert_cannot_label_are_counted_and_logged(tmp_path, monkeypatch):
+    import csv
+
+    import primalctl.models.rollout as rollout
+
+    tr = Trainer(tiny(il_mode="dagger", il_prob=1.0), tmp_path / "run", device="cpu")
+    row = tr.update()
+    assert row["expert_cut_episodes"] == 0  # 3 agents on 6x6: the expert always finds a plan
+    monkeypatch.setattr(rollout, "sorted_plan", lambda *a, **k: None)  # the expert out of time everywhere
+    before = row["episodes"]
+    row = tr.update()
+    assert row["episodes"] > before and row["expert_cut_episodes"] == row["episodes"] - before
+    assert tr.state.counters["expert_cut_episodes"] == row["expert_cut_episodes"]
+    with open(tmp_path / "run" / "metrics.csv") as fh:
+        logged = [int(r["expert_cut_episodes"]) for r in csv.DictReader(fh)]
+    assert logged == [0, row["expert_cut_episodes"]]
+
+
+def test_metrics_csv_of_an_older_run_keeps_its_columns_on_resume(tmp_path):
+    import csv
+
+    from primalctl.models.metrics_log import FIELDS, MetricsLog
+
+    old = [f for f in FIELDS if f != "expert_cut_episodes"]
+    (tmp_path / "metrics.csv").write_text(",".join(old) + "\n")
+    log = MetricsLog(tmp_path, enabled=True)
+    log.write({f: 1 for f in FIELDS})
+    log.close()
+    with open(tmp_path / "metrics.csv") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0] == old and len(rows[1]) == len(old)
+
+
 def test_init_starts_from_a_checkpoint_and_refuses_a_mismatch(tmp_path):
     first = Trainer(tiny(), tmp_path / "a", device="cpu")
     first.train(Budget(steps=40))
