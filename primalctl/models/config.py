@@ -185,6 +185,9 @@ class TrainConfig:
     ema_decay: float = 0.0
     expert_time_limit: float = 2.0  # online expert, when no dataset is given
     expert_inflation: float = 2.0
+    # DAgger: where the expert finds no plan within expert_time_limit at expert_inflation (crowds), search once
+    # more at this larger inflation (greedier, faster, costlier plans) before ending the episode. 0 is off
+    expert_fallback_inflation: float = 0.0
     seed: int = 0
     checkpoint_minutes: float = 5.0
     data: str | None = None
@@ -216,12 +219,11 @@ class TrainConfig:
             p.append(f"lr: {self.lr} must be positive")
         p += [f"{k}: {getattr(self, k)} must be 0 or more" for k in ("lr_adapt_coeff", "il_focal_gamma")
               if getattr(self, k) < 0]
+        p += self._check_imitation()
         if not 0 <= self.ema_decay < 1:
             p.append(f"ema_decay: {self.ema_decay} must be in [0, 1) (0 turns the weight average off)")
         if not 0 < self.gamma <= 1:
             p.append(f"gamma: {self.gamma} must be in (0, 1]")
-        p += [f"{k}: {getattr(self, k)} must be in [0, 1]" for k in ("il_prob", "dagger_greedy")
-              if not 0 <= getattr(self, k) <= 1]
         if self.grad_clip <= 0:
             p.append(f"grad_clip: {self.grad_clip} must be positive")
         if self.workers < 1:
@@ -234,6 +236,13 @@ class TrainConfig:
             p.append(f"world.view_size: {self.world.view_size} must be odd and at least 3")
         if (fit := self.world.fit_problem(self.dim)) is not None:
             p.append(fit)
+        return p
+
+    def _check_imitation(self) -> list[str]:
+        p = [f"{k}: {getattr(self, k)} must be in [0, 1]" for k in ("il_prob", "dagger_greedy")
+             if not 0 <= getattr(self, k) <= 1]
+        if self.expert_fallback_inflation != 0 and self.expert_fallback_inflation < 1:
+            p.append(f"expert_fallback_inflation: {self.expert_fallback_inflation} must be 0 (off) or at least 1")
         return p
 
 

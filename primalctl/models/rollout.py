@@ -72,9 +72,12 @@ class ExpertLabeller:
     16 of 1,226 conflicts, benchmarks/learning/conflicts.py.)
     """
 
-    def __init__(self, inflation: float, time_limit: float, every_step: bool = False) -> None:
+    def __init__(self, inflation: float, time_limit: float, every_step: bool = False,
+                 fallback_inflation: float = 0.0) -> None:
         self.inflation, self.time_limit = inflation, time_limit
         self.every_step = every_step  # replan from every state: each label depends on the state alone
+        self.fallback_inflation = fallback_inflation  # a second search where the first finds no plan (0: none)
+        self.fallbacks = 0  # plans that came from the second search
         self.plan: np.ndarray | None = None
         self.t = 0
         self.solves = 0
@@ -86,6 +89,9 @@ class ExpertLabeller:
                 or not np.array_equal(self.plan[self.t], pos)):
             plan = sorted_plan(env.world, pos, self.inflation, self.time_limit)
             self.solves += 1
+            if plan is None and self.fallback_inflation:
+                plan = sorted_plan(env.world, pos, self.fallback_inflation, self.time_limit)
+                self.fallbacks += plan is not None
             if plan is None:
                 return None
             self.plan, self.t = plan, 0
@@ -137,7 +143,8 @@ class Collector:
         slot.env.reset(options={"world": world})
         slot.imitation = demo is not None or dagger
         slot.labeller = ExpertLabeller(self.cfg.expert_inflation, self.cfg.expert_time_limit,
-                                       self.cfg.dagger_replan == "every_step") if dagger else None
+                                       self.cfg.dagger_replan == "every_step",
+                                       self.cfg.expert_fallback_inflation) if dagger else None
         slot.greedy = dagger and bool(self.rng.random() < self.cfg.dagger_greedy)
         slot.expert_paths = demo[1] if demo else None
         slot.expert = paths_to_actions(demo[1]) if demo else None

@@ -196,6 +196,27 @@ def test_dagger_labels_replanned_every_step_search_from_each_state():
         tiny(dagger_replan="always")
 
 
+def test_dagger_falls_back_to_a_larger_inflation_where_the_expert_runs_out_of_time(monkeypatch):
+    import primalctl.models.rollout as rollout
+    from primalctl.models.rollout import ExpertLabeller
+
+    real, tried = rollout.sorted_plan, []
+
+    def only_inflation_10(world, pos, inflation, time_limit):  # the first search "runs out of time"
+        tried.append(inflation)
+        return real(world, pos, inflation, time_limit) if inflation == 10.0 else None
+
+    monkeypatch.setattr(rollout, "sorted_plan", only_inflation_10)
+    env, info = _corridor_env([[1, 0]], [[1, 3]])
+    assert ExpertLabeller(inflation=2.0, time_limit=1.0).label(env, info["valid_actions"]) is None
+    lab = ExpertLabeller(inflation=2.0, time_limit=1.0, fallback_inflation=10.0)
+    assert lab.label(env, info["valid_actions"]).tolist() == [3] and lab.fallbacks == 1
+    assert tried == [2.0, 2.0, 10.0]
+    assert tiny(expert_fallback_inflation=10.0).expert_fallback_inflation == 10.0
+    with pytest.raises(ConfigError, match="expert_fallback_inflation: 0.5 must be 0"):
+        tiny(expert_fallback_inflation=0.5)
+
+
 def test_dagger_labels_a_follow_move_as_standing_still():
     from primalctl.models.rollout import ExpertLabeller
 
@@ -290,15 +311,25 @@ def test_dagger_greedy_episodes_act_by_argmax_over_valid_actions(tmp_path):
 
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("pred", [0, 2])
-def test_shipped_models_are_small_inference_only_and_match_their_names(dim, pred):
+def test_the_four_shipped_models_exist(dim, pred):
     from primalctl.shipped import shipped_model_path
 
-    path = shipped_model_path(dim, pred)
-    assert path.stat().st_size <= 5 * 2**20
-    payload = read_checkpoint(path)
-    assert payload["optimizer"] is None
-    net, cfg = network_from(payload, dim=dim, pred_step=pred)
-    assert cfg.model.preset == "small"
+    assert shipped_model_path(dim, pred).is_file()
+
+
+def test_every_shipped_model_is_small_inference_only_and_matches_its_name():
+    from primalctl.shipped import SHIPPED_DIR, shipped_model_path
+
+    paths = sorted(SHIPPED_DIR.glob("*.pt"))
+    assert len(paths) >= 4
+    for path in paths:
+        assert path.stat().st_size <= 5 * 2**20
+        payload = read_checkpoint(path)
+        assert payload["optimizer"] is None
+        net, cfg = network_from(payload)
+        spec = net.spec
+        assert path == shipped_model_path(spec.dim, spec.pred_steps, spec.heuristic), path.name
+        assert cfg.model.preset == "small"
 
 
 def test_grid_distribution_draws_every_combination_and_trains(tmp_path):
@@ -357,7 +388,7 @@ def test_benchmark_training_configs_load():
 
     bench = Path(__file__).parents[2] / "benchmarks"
     configs = sorted(bench.glob("learning/*.yaml")) + sorted(bench.glob("suite/*.yaml"))
-    assert len(configs) == 13
+    assert len(configs) == 15
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
