@@ -1,4 +1,5 @@
-"""Where the shipped models live (``primalctl/models/shipped/primal-<dim>d-pred<N>.pt``), without importing torch."""
+"""Where the shipped models live (``primalctl/models/shipped/primal-<dim>d-pred<N>.pt``, and
+``primal-<dim>d-pred<N>-heuristic.pt`` for those trained with heuristic channels), without importing torch."""
 
 from __future__ import annotations
 
@@ -7,5 +8,5 @@ from pathlib import Path
 SHIPPED_DIR = Path(__file__).resolve().parent / "models" / "shipped"
 
 
-def shipped_model_path(dim: int, pred_step: int) -> Path:
-    return SHIPPED_DIR / f"primal-{dim}d-pred{pred_step}.pt"
+def shipped_model_path(dim: int, pred_step: int, heuristic: bool = False) -> Path:
+    return SHIPPED_DIR / f"primal-{dim}d-pred{pred_step}{'-heuristic' if heuristic else ''}.pt"

@@ -55,6 +55,9 @@ def eval_cmd(
     = "model",
     dim: Annotated[int, typer.Option(help="World dimension: 2 or 3.")] = 2,
     pred_step: Annotated[int, typer.Option(help="PRIMALc prediction steps of the model (0: PRIMAL).")] = 0,
+    heuristic: Annotated[bool, typer.Option(
+        help="The shipped model trained with heuristic channels (not in PRIMAL; docs/results.md) instead of "
+             "PRIMAL's observation; with --checkpoint, insist that it observes them.")] = False,
     size: Annotated[int | None, typer.Option(
         help="Side of generated worlds (default: a world fit for the team, said in one line).")] = None,
     density: Annotated[float | None, typer.Option(
@@ -107,7 +110,7 @@ def eval_cmd(
     cells, note = build_cells(WorldRequest(dim, size, density, agents, episodes, seed, max_steps, data, map_file,
                                            scen, suite, suite_max_size, suite_max_agents))
     plan_outputs(out, save_paths, animate, workers)
-    factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample, bf16)
+    factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample, bf16, heuristic)
     if note:
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None

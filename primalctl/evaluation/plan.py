@@ -23,7 +23,7 @@ def plan_outputs(out: Path, save_paths: Path | None, animate: int, workers: int)
 
 
 def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred_step: int, device: str,
-               sample: bool, bf16: bool = False) -> tuple[PolicyFactory, BatchPolicy]:
+               sample: bool, bf16: bool = False, heuristic: bool = False) -> tuple[PolicyFactory, BatchPolicy]:
     """The policy's factory (for worker processes) and the policy built once here (fails fast)."""
     dims = sorted({cw.cell.dim for cw in cells})
     if len(dims) > 1:
@@ -32,6 +32,8 @@ def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred
         raise EvaluationError(f"--pred-step {pred_step} must be 0 (PRIMAL) or more (PRIMALc)")
     if kind != "model" and checkpoint is not None:
         raise EvaluationError(f"--checkpoint is for --policy model, not {kind}")
+    if kind != "model" and heuristic:
+        raise EvaluationError(f"--heuristic is for --policy model, not {kind}")
     factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dims[0],
-                             pred_step=pred_step, device=device, sample=sample, bf16=bf16)
+                             pred_step=pred_step, device=device, sample=sample, bf16=bf16, heuristic=heuristic)
     return factory, factory()

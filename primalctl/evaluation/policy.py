@@ -125,7 +125,7 @@ class PolicyFactory:
         if self.fn is model_policy:
             path = kwargs.get("checkpoint")
             if path is None:
-                path = shipped_model_path(kwargs["dim"], kwargs["pred_step"])
+                path = shipped_model_path(kwargs["dim"], kwargs["pred_step"], kwargs.get("heuristic", False))
             kwargs["checkpoint"] = file_digest(Path(path)) if Path(path).is_file() else str(path)
         return {"fn": f"{self.fn.__module__}.{self.fn.__qualname__}", "kwargs": kwargs}
 
@@ -139,8 +139,9 @@ def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
 
 
 def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool,
-                 bf16: bool = False) -> BatchPolicy:
-    """The trained model (``primalctl.models.policy.load_policy``); checkpoint None: the shipped one."""
+                 bf16: bool = False, heuristic: bool = False) -> BatchPolicy:
+    """The trained model (``primalctl.models.policy.load_policy``); checkpoint None: the shipped one
+    (``heuristic``: the one with heuristic channels)."""
     path = Path(checkpoint) if checkpoint is not None else None
     if path is not None and not path.is_file():
         raise EvaluationError(f"checkpoint {path} does not exist; give a train run's checkpoint.pt")
@@ -151,7 +152,8 @@ def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, 
         raise EvaluationError(f"the model policy needs {missing}, which is not installed here; "
                               "use --policy shortest-path or install primalctl with torch") from None
     try:
-        return load_policy(path, dim=dim, pred_step=pred_step, device=device, sample=sample, bf16=bf16)
+        return load_policy(path, dim=dim, pred_step=pred_step, device=device, sample=sample, bf16=bf16,
+                           heuristic=heuristic)
     except PrimalError:
         raise
     except Exception as exc:  # a corrupt file surfaces as whatever its reader raises
@@ -164,7 +166,8 @@ POLICIES = {"model": model_policy, "shortest-path": shortest_path_policy}
 
 
 def policy_factory(kind: str, **kwargs: Any) -> PolicyFactory:
-    """The factory of ``--policy KIND`` (``model`` takes checkpoint, dim, pred_step, device, sample, bf16)."""
+    """The factory of ``--policy KIND`` (``model`` takes checkpoint, dim, pred_step, device, sample, bf16,
+    heuristic)."""
     if kind not in POLICIES:
         raise EvaluationError(f"policy {kind!r} is not one of {', '.join(POLICIES)}")
     return PolicyFactory(POLICIES[kind], kwargs if kind == "model" else {})

@@ -56,18 +56,23 @@ class ModelPolicy:
 
 
 def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto",
-                sample: bool = False, bf16: bool = False) -> ModelPolicy:
-    """The policy of a checkpoint (checked against dim and pred_step), or the shipped model; ``bf16`` runs
-    the network under bfloat16 autocast (faster on CPUs with bf16 support and on GPUs)."""
+                sample: bool = False, bf16: bool = False, heuristic: bool = False) -> ModelPolicy:
+    """The policy of a checkpoint (checked against dim and pred_step), or the shipped model (``heuristic``:
+    the one trained with heuristic channels); ``bf16`` runs the network under bfloat16 autocast (faster on
+    CPUs with bf16 support and on GPUs). With a checkpoint, ``heuristic`` insists that it observes them."""
     if checkpoint is None:
-        path = shipped_model_path(dim, pred_step)
+        path = shipped_model_path(dim, pred_step, heuristic)
         if not path.is_file():
             shipped = sorted(p.stem for p in path.parent.glob("*.pt")) if path.parent.is_dir() else []
-            raise CheckpointError(f"primalctl ships no model for {dim}D with pred_step {pred_step} (shipped: "
+            with_h = " with heuristic channels" if heuristic else ""
+            raise CheckpointError(f"primalctl ships no model for {dim}D with pred_step {pred_step}{with_h} (shipped: "
                                   f"{', '.join(shipped) or 'none yet'}); train one and pass --checkpoint "
                                   "RUN/checkpoint.pt")
     else:
         path = Path(checkpoint)
     payload = read_checkpoint(path)
     net, cfg = network_from(payload, dim=dim, pred_step=pred_step, what=str(path))
+    if heuristic and not net.spec.heuristic:
+        raise CheckpointError(f"{path} was trained without heuristic channels (world.heuristic); "
+                              "drop --heuristic, or give a checkpoint trained with them")
     return ModelPolicy(net, cfg, pick_device(device), sample=sample, source=str(path), bf16=bf16)

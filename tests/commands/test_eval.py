@@ -163,6 +163,21 @@ def test_shipped_models_run_by_default(tmp_path, dim, pred):
     assert (tmp_path / "e" / "results.json").exists()
 
 
+def test_heuristic_flag_names_its_shipped_file_and_refuses_checkpoints_without_the_channels(tmp_path):
+    from primalctl.shipped import shipped_model_path
+
+    assert shipped_model_path(2, 2, heuristic=True).name == "primal-2d-pred2-heuristic.pt"
+    assert shipped_model_path(2, 2).name == "primal-2d-pred2.pt"
+    res = runner.invoke(app, ["eval", "--dim", "3", "--heuristic", "--agents", "2", "--size", "5",
+                              "--out", str(tmp_path / "e")])
+    one_line_error(res, "ships no model for 3D with pred_step 0 with heuristic channels")
+    res = runner.invoke(app, ["eval", "--checkpoint", str(shipped_model_path(2, 0)), "--heuristic", "--agents", "2",
+                              "--size", "5", "--out", str(tmp_path / "e")])
+    one_line_error(res, "was trained without heuristic channels")
+    res = run_eval("--heuristic", "--agents", 2, "--size", 5, "--out", tmp_path / "e")
+    one_line_error(res, "--heuristic is for --policy model")
+
+
 def test_corrupt_checkpoint_is_a_one_line_error(tmp_path):
     bad = tmp_path / "checkpoint.pt"
     bad.write_bytes(b"not a checkpoint at all")
@@ -177,10 +192,10 @@ class FakeModels:
     def __init__(self, fail=None):
         self.calls, self.fail = [], fail
 
-    def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16):
+    def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic):
         from primalctl.evaluation.policy import ShortestPathBaseline
 
-        self.calls.append((checkpoint, dim, pred_step, device, sample, bf16))
+        self.calls.append((checkpoint, dim, pred_step, device, sample, bf16, heuristic))
         if self.fail:
             raise self.fail
         models = self
@@ -214,12 +229,15 @@ def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, mon
                               "--bf16", "--size", "8", "--agents", "3", "--episodes", "1",
                               "--out", str(tmp_path / "m")])
     ok(res)
-    assert fake.calls == [(ckpt, 2, 2, "cpu", True, True)]
+    assert fake.calls == [(ckpt, 2, 2, "cpu", True, True, False)]
     assert fake.channels == 4 + 2
     assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model"
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--dim", "3",
                            "--out", str(tmp_path / "m3")]))
-    assert fake.calls[-1] == (None, 3, 0, "auto", False, False)
+    assert fake.calls[-1] == (None, 3, 0, "auto", False, False, False)
+    ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--heuristic",
+                           "--out", str(tmp_path / "mh")]))
+    assert fake.calls[-1] == (None, 2, 0, "auto", False, False, True)
 
 
 def test_unreadable_checkpoint_is_one_line_naming_it(tmp_path, monkeypatch):
