@@ -154,13 +154,14 @@ def test_default_model_without_a_shipped_one_is_a_one_line_error(tmp_path):
     one_line_error(res, "ships no model for 3D with pred_step 3")
 
 
-@pytest.mark.parametrize("dim", ["2", "3"])
+@pytest.mark.parametrize(("dim", "extra"), [("2", []), ("3", []), ("2", ["--heuristic"])])
 @pytest.mark.parametrize("pred", ["0", "2"])
-def test_shipped_models_run_by_default(tmp_path, dim, pred):
+def test_shipped_models_run_by_default(tmp_path, dim, pred, extra):
     res = runner.invoke(app, ["eval", "--dim", dim, "--pred-step", pred, "--agents", "3", "--size", "8",
-                              "--episodes", "2", "--out", str(tmp_path / "e")])
+                              "--episodes", "2", *extra, "--out", str(tmp_path / "e")])
     assert res.exit_code == 0, res.output
-    assert (tmp_path / "e" / "results.json").exists()
+    cell = json.loads((tmp_path / "e" / "results.json").read_text())[0]
+    assert ("heuristic channels" in cell["policy"]) == bool(extra), cell["policy"]
 
 
 def test_heuristic_flag_names_its_shipped_file_and_refuses_checkpoints_without_the_channels(tmp_path):
