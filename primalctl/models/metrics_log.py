@@ -15,6 +15,7 @@ class MetricsLog:
     def __init__(self, run_dir: Path, enabled: bool = True) -> None:
         self.path = run_dir / "metrics.csv"
         self.enabled = enabled
+        self._fields: list[str] | None = None  # the file's columns, read once (a resumed older run keeps its own)
         self._tb = None
         if enabled:
             try:
@@ -28,12 +29,13 @@ class MetricsLog:
         if not self.enabled:
             return
         new = not self.path.exists()
-        fields = FIELDS if new else self._header()  # a resumed older run keeps its file's columns
+        if self._fields is None or new:
+            self._fields = FIELDS if new else self._header()
         with open(self.path, "a", newline="") as fh:
-            writer = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
+            writer = csv.DictWriter(fh, fieldnames=self._fields, extrasaction="ignore")
             if new:
                 writer.writeheader()
-            writer.writerow({k: row.get(k, "") for k in fields})
+            writer.writerow({k: row.get(k, "") for k in self._fields})
         if self._tb is not None:
             step = int(row["samples"])
             for k in FIELDS[3:]:
