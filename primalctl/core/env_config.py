@@ -31,6 +31,8 @@ class EnvConfig:
     pred_steps: int = 0
     # 2*dim extra view channels: where each move lies on a shortest path to the own goal (DHC, PRIMAL2)
     heuristic: bool = False
+    # the other-agents'-goals channel as PRIMAL fills it: the goals of the agents in view (docs/training.md)
+    neighbour_goals: bool = False
     training: bool = False
     blocking: bool = False
     blocking_threshold: int = 10

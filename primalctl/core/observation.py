@@ -2,7 +2,10 @@
 
 View channels (binary, side V = ``view_size``, centred on the agent, V x V in 2D, V x V x V in 3D):
   0 obstacles (outside the world counts as obstacle), 1 other agents, 2 other agents' goals, 3 own goal
-  (projected onto the view border along the direction to the goal when it lies outside the view),
+  (projected onto the view border along the direction to the goal when it lies outside the view);
+  channel 2 marks every other agent's goal cell inside the view, or, with ``neighbour_goals`` (PRIMAL's
+  "neighbors' goals", as its code fills them), the goal of every other agent standing in the view, clamped
+  onto the view border when it lies outside,
   4 .. 4+K-1 prediction maps (PRIMALc): other agents' predicted cells at prediction steps 1..K,
   then, with ``heuristic`` (as in DHC and PRIMAL2, not in PRIMAL), 2*D channels, one per move action in
   action order: 1 at every view cell where that move lies on a shortest path to the own goal.
@@ -33,6 +36,7 @@ class ObservationSpec:
     view_size: int
     pred_steps: int = 0
     heuristic: bool = False
+    neighbour_goals: bool = False
 
     @property
     def heuristic_channel(self) -> int:
@@ -59,11 +63,14 @@ class ObservationSpec:
         out = {"dim": self.dim, "view_size": self.view_size, "pred_steps": self.pred_steps}
         if self.heuristic:  # absent means off: the specs written before heuristic channels existed
             out["heuristic"] = True
+        if self.neighbour_goals:  # absent means off, as above
+            out["neighbour_goals"] = True
         return out
 
     @classmethod
     def from_dict(cls, d: dict) -> ObservationSpec:
-        return cls(d["dim"], d["view_size"], d["pred_steps"], bool(d.get("heuristic", False)))
+        return cls(d["dim"], d["view_size"], d["pred_steps"], bool(d.get("heuristic", False)),
+                   bool(d.get("neighbour_goals", False)))
 
 
 class Observer:
@@ -82,7 +89,7 @@ class Observer:
         """Fill channels 0-3, goal vectors and valid masks (prev_cells: apply the back-move rule)."""
         grid = occ.grid
         _native.observe(grid.blocked, grid.pad, self.radius, occ.occ, goal_owner, occ.cells, goal_cells,
-                        prev_cells, self.view, self.goal, self.valid)
+                        prev_cells, self.view, self.goal, self.valid, self.spec.neighbour_goals)
 
     def heuristic(self, occ: Occupancy, cells: np.ndarray, goal_dist: np.ndarray) -> None:
         """Fill the heuristic channels for agents standing at ``cells`` (goal_dist: (N, volume) distances)."""

@@ -93,6 +93,9 @@ class WorldConfig:
     # heuristic channels (DHC, PRIMAL2; not in PRIMAL): 2*dim more view channels marking, per move, the cells
     # from which that move lies on a shortest path to the own goal
     heuristic: bool = False
+    # channel 2 as PRIMAL fills it: the goals of the other agents in view, clamped onto the view border when
+    # outside it; off: every other agent's goal that lies inside the view (the models shipped so far)
+    neighbour_goals: bool = False
 
     def _check(self) -> list[str]:
         p = []

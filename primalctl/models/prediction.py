@@ -39,7 +39,7 @@ class MirrorObserver:
     def observe(self, env: MAPFEnv, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         grid, occ, obs = env.grid, env.occ, self.observer
         _native.observe(grid.blocked, grid.pad, self.radius, occ.occ, env.goal_owner, cells, env.goal_cells, None,
-                        obs.view, obs.goal, obs.valid)
+                        obs.view, obs.goal, obs.valid, env.spec_obs.neighbour_goals)
         real = occ.cells
         moved = np.flatnonzero(cells != real)
         if moved.size:  # the agent's own real cell is empty in its mirror

@@ -130,7 +130,7 @@ class Collector:
         the previous position, which the observation does not show."""
         w = self.cfg.world
         return MAPFEnv(world=world, view_size=w.view_size, max_steps=w.max_steps, pred_steps=self.cfg.pred_step,
-                       heuristic=w.heuristic,
+                       heuristic=w.heuristic, neighbour_goals=w.neighbour_goals,
                        training=back_rule, blocking=True, copy_obs=False)
 
     def _start(self, slot: Slot, imitation: bool = False) -> None:

@@ -89,6 +89,9 @@ def _initial_network(cfg: TrainConfig) -> PrimalNet:
         raise ConfigError(f"{what} has view {saved.world.view_size} and network {to_dict(saved.model.resolved())}, "
                           f"this run asks for view {cfg.world.view_size} and {to_dict(cfg.model)}; "
                           "drop the model/view settings that differ or choose another checkpoint")
+    if saved.world.neighbour_goals != cfg.world.neighbour_goals:
+        raise ConfigError(f"{what} was trained with world.neighbour_goals {saved.world.neighbour_goals}, this run "
+                          f"asks for {cfg.world.neighbour_goals}; set world.neighbour_goals to match the checkpoint")
     return net
 
 

@@ -86,7 +86,8 @@ nb::tuple resolve_targets(Arr<const uint8_t> blocked, int64_t pad, Arr<int32_t> 
 
 void observe_py(Arr<const uint8_t> blocked, int64_t pad, int64_t radius, Arr<const int32_t> occ,
                 Arr<const int32_t> goal_owner, Arr<const int64_t> cells, Arr<const int64_t> goals,
-                std::optional<Arr<const int64_t>> prev, Arr<uint8_t> view, Arr<float> goal_vec, Arr<uint8_t> valid) {
+                std::optional<Arr<const int64_t>> prev, Arr<uint8_t> view, Arr<float> goal_vec, Arr<uint8_t> valid,
+                bool neighbour_goals) {
     Grid g = make_grid(blocked, pad);
     ViewGeometry v(g, radius);
     const int64_t n = static_cast<int64_t>(cells.size());
@@ -106,7 +107,7 @@ void observe_py(Arr<const uint8_t> blocked, int64_t pad, int64_t radius, Arr<con
         require_cells(g, prev->data(), n, "previous cells");
     }
     ObserveArgs a{occ.data(), goal_owner.data(), cells.data(), goals.data(), prev ? prev->data() : nullptr,
-                  n, channels, view.data(), goal_vec.data(), valid.data()};
+                  n, channels, view.data(), goal_vec.data(), valid.data(), neighbour_goals};
     nb::gil_scoped_release release;
     observe(g, v, a);
 }
@@ -206,7 +207,8 @@ NB_MODULE(_native, m) {
     m.def("resolve_targets", &resolve_targets, "Apply one target cell per agent under the collision model.");
     m.def("observe", &observe_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("radius"), nb::arg("occ"),
           nb::arg("goal_owner"), nb::arg("cells"), nb::arg("goals"), nb::arg("prev").none(), nb::arg("view"),
-          nb::arg("goal_vec"), nb::arg("valid"), "Fill view channels 0-3, goal vectors and valid-action masks.");
+          nb::arg("goal_vec"), nb::arg("valid"), nb::arg("neighbour_goals") = false,
+          "Fill view channels 0-3, goal vectors and valid-action masks.");
     m.def("mark_views", &mark_views_py, "Rasterise other agents' given cells into view channels.");
     m.def("blocking", &blocking_py, "PRIMAL's blocking labels.");
     m.def("label_components", &label_components_py, "Connected components of the free cells.");

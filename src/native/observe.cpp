@@ -1,5 +1,6 @@
 #include "observe.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -57,6 +58,26 @@ void goal_features(const Grid& g, const ViewGeometry& v, int64_t cell, int64_t g
     own[view_index(v, g.ndim, p)] = 1;
 }
 
+// Channel 2 as PRIMAL fills it: for every other agent j in agent i's view (its agents channel), j's goal,
+// or, when that lies outside the view, the view cell nearest to it (each axis clamped to the border).
+void mark_neighbour_goals(const Grid& g, const ViewGeometry& v, const ObserveArgs& a, int64_t i,
+                          const uint8_t* ch_agents, uint8_t* ch_goals) {
+    const int64_t c = a.cells[i];
+    for (size_t r = 0; r < v.row_offsets.size(); ++r) {
+        const int64_t base = c + v.row_offsets[r];
+        const int64_t o = static_cast<int64_t>(r) * v.side;
+        for (int64_t k = 0; k < v.side; ++k) {
+            if (!ch_agents[o + k]) continue;
+            const int64_t j = static_cast<int64_t>(a.occ[base + k]) - 1;
+            if (j < 0 || j == i) continue;
+            int64_t d[3] = {0, 0, 0};
+            for (int ax = 0; ax < g.ndim; ++ax)
+                d[ax] = std::clamp<int64_t>(g.coord(a.goals[j], ax) - g.coord(c, ax), -v.radius, v.radius);
+            ch_goals[view_index(v, g.ndim, d)] = 1;
+        }
+    }
+}
+
 }  // namespace
 
 void observe(const Grid& g, const ViewGeometry& v, const ObserveArgs& a) {
@@ -75,12 +96,13 @@ void observe(const Grid& g, const ViewGeometry& v, const ObserveArgs& a) {
             std::memcpy(ch_obst + o, g.blocked + base, static_cast<size_t>(side));
             for (int64_t k = 0; k < side; ++k) {
                 ch_agents[o + k] = a.occ[base + k] != 0;
-                ch_goals[o + k] = a.goal_owner[base + k] != 0;
+                ch_goals[o + k] = !a.neighbour_goals && a.goal_owner[base + k] != 0;
             }
         }
         ch_agents[centre] = 0;
         std::memset(ch_own, 0, static_cast<size_t>(vc));
         goal_features(g, v, c, a.goals[i], a.goal_vec + i * (g.ndim + 1), ch_own, ch_goals);
+        if (a.neighbour_goals) mark_neighbour_goals(g, v, a, i, ch_agents, ch_goals);
         uint8_t* valid = a.valid + i * na;
         valid[0] = 1;
         for (int64_t act = 1; act < na; ++act) {

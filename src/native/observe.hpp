@@ -26,6 +26,9 @@ struct ObserveArgs {
     uint8_t* view;              // n x channels x side^ndim, channels 0..3 written
     float* goal_vec;            // n x (ndim + 1): unit direction to goal, Euclidean distance
     uint8_t* valid;             // n x n_actions
+    // channel 2: false = every goal cell inside the view (other agents'); true = PRIMAL's "neighbours' goals":
+    // the goal of every other agent standing in the view, clamped onto the view border when it lies outside
+    bool neighbour_goals = false;
 };
 
 void observe(const Grid& g, const ViewGeometry& v, const ObserveArgs& a);

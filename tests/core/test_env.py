@@ -74,6 +74,52 @@ def test_far_goal_is_projected_onto_the_border_along_its_direction():
     assert own.sum() == 1 and own[3, 4] == 1
 
 
+def test_neighbour_goals_mark_the_goals_of_the_agents_in_view_clamped_to_the_border():
+    world = world_from_ascii("""
+    Ac....
+    .B....
+    ......
+    C.....
+    .....b
+    a.....
+    """)  # A (0,0) sees B (1,1) in its 3x3 view but not C (3,0), whose goal (0,1) lies in A's view
+    default = MAPFEnv(world=world, view_size=3).reset()[0]["view"][0, 2]
+    np.testing.assert_array_equal(default, [[0, 0, 0], [0, 0, 1], [0, 0, 0]])  # every goal inside the view
+    env = MAPFEnv(world=world, view_size=3, neighbour_goals=True)
+    obs, _ = env.reset()
+    assert env.spec_obs.neighbour_goals and env.spec_obs.to_dict()["neighbour_goals"] is True
+    # B's goal (4,5) is at offset (4,5) from A: clamped to (1,1), the view's corner; C's goal is not marked
+    np.testing.assert_array_equal(obs["view"][0, 2], [[0, 0, 0], [0, 0, 0], [0, 0, 1]])
+    # B (1,1) sees A (0,0), whose goal (5,0) is at offset (4,-1): clamped to (1,-1); C is outside B's view
+    np.testing.assert_array_equal(obs["view"][1, 2], [[0, 0, 0], [0, 0, 0], [1, 0, 0]])
+    assert obs["view"][2, 2].sum() == 0  # C sees nobody
+    np.testing.assert_array_equal(obs["view"][:, [0, 1, 3]],
+                                  MAPFEnv(world=world, view_size=3).reset()[0]["view"][:, [0, 1, 3]])
+
+
+def test_neighbour_goals_in_3d_and_a_neighbour_goal_inside_the_view():
+    world = world_from_ascii("""
+    A.
+    .b
+
+    .B
+    a.
+    """)  # A (0,0,0), B (0,1,1) with goal (1,1,0); A's goal (1,0,1)
+    obs, _ = MAPFEnv(world=world, view_size=3, neighbour_goals=True).reset()
+    assert obs["view"][0, 2][2, 2, 1] == 1 and obs["view"][0, 2].sum() == 1  # B's goal at offset (1,1,0)
+    assert obs["view"][1, 2][2, 0, 1] == 1 and obs["view"][1, 2].sum() == 1  # A's goal at offset (1,-1,0)
+
+
+def test_observation_spec_without_neighbour_goals_reads_as_before():
+    from primalctl.core.observation import ObservationSpec
+
+    old = {"dim": 2, "view_size": 11, "pred_steps": 2}
+    assert ObservationSpec.from_dict(old) == ObservationSpec(2, 11, 2)
+    assert ObservationSpec(2, 11, 2).to_dict() == old
+    spec = ObservationSpec(2, 11, 2, neighbour_goals=True)
+    assert ObservationSpec.from_dict(spec.to_dict()) == spec
+
+
 def test_observation_in_3d_cell_by_cell():
     world = world_from_ascii("""
     A.

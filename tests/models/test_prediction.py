@@ -114,3 +114,24 @@ def test_mirror_heuristic_channels_are_seen_from_the_predicted_cell():
     np.testing.assert_array_equal(view[0, 4], view[0, 1])  # prediction channels: neighbours standing still
     np.testing.assert_array_equal(view[1, 6:], expected[1, 6:])  # B did not move
     assert view[0, 6:].any()
+
+
+def test_mirror_neighbour_goals_are_seen_from_the_predicted_cell():
+    from primalctl.core.world import World
+    from primalctl.models.prediction import MirrorObserver
+
+    world = world_from_ascii("""
+    A.....
+    ..B...
+    ......
+    b....a
+    """)
+    env = MAPFEnv(world=world, view_size=3, pred_steps=1, neighbour_goals=True)
+    env.reset()
+    moved = env.occ.cells.copy()
+    moved[0] += env.grid.strides[0] + env.grid.strides[1]  # A to (1, 1), in its mirror: B comes into view
+    view, _, _ = MirrorObserver(env).observe(env, moved)
+    there = World(world.obstacles, np.array([[1, 1], [1, 2]]), world.goals)
+    expected = MAPFEnv(world=there, view_size=3, pred_steps=1, neighbour_goals=True).reset()[0]["view"]
+    np.testing.assert_array_equal(view[0, 2], expected[0, 2])
+    assert view[0, 2][2, 0] == 1 and view[0, 2].sum() == 1  # B's goal (3, 0), clamped to offset (1, -1)

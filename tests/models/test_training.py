@@ -388,7 +388,7 @@ def test_benchmark_training_configs_load():
 
     bench = Path(__file__).parents[2] / "benchmarks"
     configs = sorted(bench.glob("learning/*.yaml")) + sorted(bench.glob("suite/*.yaml"))
-    assert len(configs) == 15
+    assert len(configs) == 16
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
@@ -466,3 +466,20 @@ def test_heuristic_channels_train_checkpoint_and_evaluate(tmp_path):
     world = random_world(np.random.default_rng(0), 2, 6, 0.1, 3)
     rec = run_episode(policy, world, 20, pred_steps=1)  # the environment follows the network's channels
     assert rec.steps >= 1
+
+
+def test_neighbour_goals_train_checkpoint_evaluate_and_refuse_a_mismatched_init(tmp_path):
+    from primalctl.core.generators import random_world
+    from primalctl.evaluation.runner import run_episode
+
+    cfg = tiny(world={**TINY["world"], "neighbour_goals": True})
+    tr = Trainer(cfg, tmp_path / "run", device="cpu")
+    tr.train(Budget(steps=40))
+    payload = read_checkpoint(tmp_path / "run" / "checkpoint.pt")
+    assert payload["obs_spec"] == {"dim": 2, "view_size": 5, "pred_steps": 0, "neighbour_goals": True}
+    policy = load_policy(tmp_path / "run" / "checkpoint.pt", dim=2, pred_step=0, device="cpu")
+    assert policy.env_kwargs()["neighbour_goals"] is True
+    world = random_world(np.random.default_rng(0), 2, 6, 0.1, 3)
+    assert run_episode(policy, world, 20).steps >= 1  # the environment follows the network's observation
+    with pytest.raises(ConfigError, match="world.neighbour_goals"):
+        Trainer(tiny(init=str(tmp_path / "run" / "checkpoint.pt")), tmp_path / "ft", device="cpu")
