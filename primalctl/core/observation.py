@@ -2,13 +2,13 @@
 
 View channels (binary, side V = ``view_size``, centred on the agent, V x V in 2D, V x V x V in 3D):
   0 obstacles (outside the world counts as obstacle), 1 other agents, 2 other agents' goals, 3 own goal
-  (projected onto the view border along the direction to the goal when it lies outside the view);
-  channel 2 marks every other agent's goal cell inside the view, or, with ``neighbour_goals`` (PRIMAL's
-  "neighbors' goals", as its code fills them), the goal of every other agent standing in the view, clamped
-  onto the view border when it lies outside,
+  (projected onto the view border along the direction to the goal when it lies outside the view),
   4 .. 4+K-1 prediction maps (PRIMALc): other agents' predicted cells at prediction steps 1..K,
   then, with ``heuristic`` (as in DHC and PRIMAL2, not in PRIMAL), 2*D channels, one per move action in
   action order: 1 at every view cell where that move lies on a shortest path to the own goal.
+Channel 2 marks every other agent's goal cell inside the view, or, with ``neighbour_goals`` (PRIMAL's
+"neighbors' goals", as its code fills them), the goal of every other agent standing in the view, clamped
+onto the view border when it lies outside.
 Goal vector: unit direction to the own goal (D numbers, zeros on the goal) and the Euclidean distance.
 Valid actions: stay always; a move is valid unless it enters an obstacle, leaves the map, enters a cell
 another agent stands on, or (training only) returns to the cell the agent left on the previous step.
