@@ -85,13 +85,12 @@ def _initial_network(cfg: TrainConfig) -> PrimalNet:
         return build_network(spec_of(cfg), cfg.model)
     what = f"init checkpoint {cfg.init}"
     net, saved = network_from(read_checkpoint(cfg.init), dim=cfg.dim, pred_step=cfg.pred_step, what=what)
-    if saved.world.view_size != cfg.world.view_size or saved.model.resolved() != cfg.model:
-        raise ConfigError(f"{what} has view {saved.world.view_size} and network {to_dict(saved.model.resolved())}, "
-                          f"this run asks for view {cfg.world.view_size} and {to_dict(cfg.model)}; "
-                          "drop the model/view settings that differ or choose another checkpoint")
-    if saved.world.neighbour_goals != cfg.world.neighbour_goals:
-        raise ConfigError(f"{what} was trained with world.neighbour_goals {saved.world.neighbour_goals}, this run "
-                          f"asks for {cfg.world.neighbour_goals}; set world.neighbour_goals to match the checkpoint")
+    wanted = spec_of(cfg)  # view side, heuristic channels, goals channel: everything the network observes
+    if net.spec != wanted or saved.model.resolved() != cfg.model:
+        raise ConfigError(f"{what} observes {net.spec.to_dict()} with network {to_dict(saved.model.resolved())}, "
+                          f"this run asks for {wanted.to_dict()} and {to_dict(cfg.model)}; drop the model settings "
+                          "or the world.view_size, world.heuristic, world.neighbour_goals that differ, or choose "
+                          "another checkpoint")
     return net
 
 

@@ -287,6 +287,8 @@ def test_init_starts_from_a_checkpoint_and_refuses_a_mismatch(tmp_path):
         Trainer(tiny(init=ckpt, pred_step=2), tmp_path / "c", device="cpu")
     with pytest.raises(ConfigError, match="network"):
         Trainer(tiny(init=ckpt, model={**TINY["model"], "hidden": 32}), tmp_path / "d", device="cpu")
+    with pytest.raises(ConfigError, match="heuristic"):  # more view channels than the checkpoint's network takes
+        Trainer(tiny(init=ckpt, world={**TINY["world"], "heuristic": True}), tmp_path / "e", device="cpu")
 
 
 def test_dagger_greedy_episodes_act_by_argmax_over_valid_actions(tmp_path):
