@@ -63,7 +63,7 @@ def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density:
     net = build_network(spec_of(cfg), ModelConfig(preset))
     policy = ModelPolicy(net, cfg, device, bf16=bf16)
     world = random_world(np.random.default_rng(seed), dim, size, density, agents)
-    env = MAPFEnv(world=world, pred_steps=pred, heuristic=heuristic, copy_obs=False, max_steps=10**6)
+    env = MAPFEnv(world=world, copy_obs=False, max_steps=10**6, **policy.env_kwargs())  # what the network observes
     t_reset = time.perf_counter()
     obs, info = env.reset(options={"world": world})
     t_reset = time.perf_counter() - t_reset
