@@ -70,6 +70,8 @@ def network_from(payload: dict[str, Any], *, dim: int | None = None, pred_step: 
     config = payload["config"]
     if "layer_norm" not in config.get("model", {"layer_norm": 0}):  # written before the switch existed
         config = {**config, "model": {**config["model"], "layer_norm": 0}}
+    if config.get("ema_decay", 0) > 0 and "ema_warmup" not in config:  # written before the switch existed
+        config = {**config, "ema_warmup": False}
     cfg = load_config(TrainConfig, config)
     saved = payload["obs_spec"]
     if dim is not None or pred_step is not None:

@@ -186,6 +186,12 @@ class TrainConfig:
     # ema = decay * ema + (1 - decay) * weights. 0 is off. When on, checkpoints carry the average beside the
     # training weights, and eval, export and --init use the average (resume continues both)
     ema_decay: float = 0.0
+    # warm-up of the average: the decay at update n is min(ema_decay, (1 + n) / (10 + n)), so that the first
+    # updates' weights, far from the trained ones, soon drop out of it (as TensorFlow's ExponentialMovingAverage
+    # with num_updates). Without it, in a run of a few hundred updates the average still mixes in the early
+    # network and can be far worse than the weights it averages (docs/training.md). Checkpoints written before
+    # the switch existed resume without it
+    ema_warmup: bool = True
     expert_time_limit: float = 2.0  # online expert, when no dataset is given
     expert_inflation: float = 2.0
     # DAgger: where the expert finds no plan within expert_time_limit at expert_inflation (crowds), search once

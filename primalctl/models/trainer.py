@@ -99,6 +99,21 @@ def _distributed() -> tuple[int, int]:
     return (int(os.environ.get("RANK", "0")), world) if world > 1 else (0, 1)
 
 
+def ema_decay_at(decay: float, updates: int, warmup: bool) -> float:
+    """The average's decay for its update after ``updates`` earlier ones: ``decay``, or with ``warmup`` at most
+    (1 + updates) / (10 + updates), as TensorFlow's ExponentialMovingAverage with num_updates."""
+    return min(decay, (1.0 + updates) / (10.0 + updates)) if warmup else decay
+
+
+def ema_update(decay: float, warmup: bool) -> Callable[[list[torch.Tensor], list[torch.Tensor], torch.Tensor], None]:
+    """``AveragedModel``'s multi_avg_fn: ema <- d x ema + (1 - d) x weights, d from ``ema_decay_at``."""
+    def update(averaged: list[torch.Tensor], current: list[torch.Tensor], num_averaged: torch.Tensor) -> None:
+        d = ema_decay_at(decay, int(num_averaged), warmup)
+        for a, c in zip(averaged, current, strict=True):
+            a.lerp_(c, 1.0 - d)
+    return update
+
+
 class Trainer:
     def __init__(self, cfg: TrainConfig, run_dir: Path, device: str = "auto", resume: bool = False,
                  logs: bool = True) -> None:
@@ -147,7 +162,7 @@ class Trainer:
         if self.cfg.ema_decay <= 0:
             return None
         ema = torch.optim.swa_utils.AveragedModel(
-            self.net, multi_avg_fn=torch.optim.swa_utils.get_ema_multi_avg_fn(self.cfg.ema_decay))
+            self.net, multi_avg_fn=ema_update(self.cfg.ema_decay, self.cfg.ema_warmup))
         if payload is not None and payload.get("ema") is not None:
             ema.module.load_state_dict(payload["ema"])
             ema.n_averaged.fill_(int(payload.get("ema_updates", 1)))

@@ -416,18 +416,20 @@ def test_dagger_labels_do_not_depend_on_agent_numbering():
         np.testing.assert_array_equal(labels[0][perm], labels[1])
 
 
-def test_weight_average_is_the_ema_of_the_trained_weights_and_what_eval_loads(tmp_path):
+@pytest.mark.parametrize("warmup", [True, False])
+def test_weight_average_is_the_ema_of_the_trained_weights_and_what_eval_loads(tmp_path, warmup):
     from primalctl.models.checkpoint import export_model
 
     decay = 0.75
-    tr = Trainer(tiny(seed=3, ema_decay=decay), tmp_path / "run", device="cpu")
+    tr = Trainer(tiny(seed=3, ema_decay=decay, ema_warmup=warmup), tmp_path / "run", device="cpu")
     seen = []
     for _ in range(3):
         tr.update()
         seen.append({k: v.detach().clone() for k, v in tr.net.state_dict().items()})
     expected = seen[0]  # the first update copies the weights, then each is averaged in
-    for weights in seen[1:]:
-        expected = {k: decay * expected[k] + (1 - decay) * weights[k] for k in expected}
+    for n, weights in enumerate(seen[1:], start=1):
+        d = min(decay, (1 + n) / (10 + n)) if warmup else decay  # with warm-up: 2/11, then 3/12
+        expected = {k: d * expected[k] + (1 - d) * weights[k] for k in expected}
     for k, v in tr.ema.module.state_dict().items():
         torch.testing.assert_close(v, expected[k])
     assert not all(torch.equal(v, seen[-1][k]) for k, v in expected.items())  # the average is not the weights
@@ -446,6 +448,28 @@ def test_weight_average_is_the_ema_of_the_trained_weights_and_what_eval_loads(tm
     assert int(again.ema.n_averaged) == 3
     for k, v in again.ema.module.state_dict().items():
         torch.testing.assert_close(v, expected[k])
+
+
+def test_ema_warmup_lets_the_early_weights_drop_out_and_caps_at_the_decay():
+    from primalctl.models.trainer import ema_decay_at
+
+    assert ema_decay_at(0.995, 1, True) == pytest.approx(2 / 11)
+    assert ema_decay_at(0.995, 328, True) == pytest.approx(329 / 338)  # a short run: a window of ~37 updates
+    assert ema_decay_at(0.995, 5000, True) == 0.995
+    assert ema_decay_at(0.995, 1, False) == 0.995
+
+
+def test_a_checkpoint_from_before_ema_warmup_resumes_without_it(tmp_path):
+    tr = Trainer(tiny(seed=3, ema_decay=0.9), tmp_path / "run", device="cpu")
+    tr.update()
+    tr.save()
+    ckpt = tmp_path / "run" / "checkpoint.pt"
+    payload = read_checkpoint(ckpt)
+    assert payload["config"]["ema_warmup"] is True
+    del payload["config"]["ema_warmup"]  # as written before the switch existed
+    torch.save(payload, ckpt)
+    again = Trainer(None, tmp_path / "run", device="cpu", resume=True)
+    assert again.cfg.ema_warmup is False and again.cfg.ema_decay == 0.9
 
 
 def test_ema_decay_outside_its_range_is_a_config_error():
