@@ -390,10 +390,34 @@ def test_benchmark_training_configs_load():
 
     bench = Path(__file__).parents[2] / "benchmarks"
     configs = sorted(bench.glob("learning/*.yaml")) + sorted(bench.glob("suite/*.yaml"))
-    assert len(configs) == 21
+    assert len(configs) == 23
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
+
+
+@pytest.mark.parametrize("second, first, episodes", [
+    ("continue-2d-pred2-heuristic-neighbours", "learn-2d-pred2-heuristic-neighbours", 130986),
+    ("continue-2d-pred0-ema", "learn-2d-pred0-ema", 56727),
+])
+def test_second_stage_configs_continue_the_first_stage(second, first, episodes):
+    """A second stage (--init from the first stage's model) is the first stage's recipe with PRIMAL's learning
+    rate schedule shifted by the first stage's episodes, so the two stages together follow one schedule."""
+    import dataclasses
+    import math
+    from pathlib import Path
+
+    from primalctl.config import load_yaml
+
+    learning = Path(__file__).parents[2] / "benchmarks" / "learning"
+    a = load_yaml(TrainConfig, learning / f"{first}.yaml")
+    b = load_yaml(TrainConfig, learning / f"{second}.yaml")
+    schedule = ("lr", "lr_adapt_coeff")
+    assert {k: v for k, v in dataclasses.asdict(a).items() if k not in schedule} == \
+        {k: v for k, v in dataclasses.asdict(b).items() if k not in schedule}
+    for n in (0, 10_000, 100_000, 1_000_000):
+        want = a.lr / math.sqrt(1 + a.lr_adapt_coeff * (episodes + n))
+        assert b.lr / math.sqrt(1 + b.lr_adapt_coeff * n) == pytest.approx(want, rel=2e-3)
 
 
 def test_dagger_labels_do_not_depend_on_agent_numbering():

@@ -1,0 +1,19 @@
+# A second stage of benchmarks/learning/learn-2d-pred2-heuristic-neighbours.yaml: the same worlds and losses,
+# started with --init from the shipped primal-2d-pred2-heuristic.pt (that recipe after 60 minutes, 130,986
+# episodes). --init starts fresh counters and a fresh optimizer, so lr and lr_adapt_coeff are set to continue
+# PRIMAL's schedule where the first stage stopped: 0.001 / sqrt(1 + 5e-5 * (130986 + n)) equals
+# 0.000364 / sqrt(1 + 6.62e-6 * n) at episode n of this stage.
+dim: 2
+pred_step: 2
+workers: 16
+rollout: 32
+lr: 0.000364
+lr_adapt_coeff: 6.62e-6
+grad_clip: 40.0
+il_prob: 1.0
+il_mode: dagger
+dagger_greedy: 1.0
+expert_inflation: 1.0
+expert_time_limit: 1.0
+ema_decay: 0.995
+world: {distribution: uniform, size: 10, density: 0.1, agents: 4, max_steps: 64, heuristic: true, neighbour_goals: true}
