@@ -1,8 +1,9 @@
 # A second stage of benchmarks/learning/learn-2d-pred0-ema.yaml (PRIMAL's observation): the same worlds and
-# losses, started with --init from the shipped primal-2d-pred0.pt (that recipe after 30 minutes, 56,727
-# episodes). --init starts fresh counters and a fresh optimizer, so lr and lr_adapt_coeff are set to continue
-# PRIMAL's schedule where the first stage stopped: 0.001 / sqrt(1 + 5e-5 * (56727 + n)) equals
-# 0.000511 / sqrt(1 + 1.303e-5 * n) at episode n of this stage.
+# losses, started with --init from session 6's run of it (30 minutes, 56,727 episodes; shipped as the default
+# 2D PRIMAL in session 9: git show 23bbb6c:primalctl/models/shipped/primal-2d-pred0.pt > START.pt). --init
+# starts fresh counters and a fresh optimizer, so lr and lr_adapt_coeff are set to continue PRIMAL's schedule
+# where the first stage stopped: 0.001 / sqrt(1 + 5e-5 * (56727 + n)) equals 0.000511 / sqrt(1 + 1.303e-5 * n)
+# at episode n of this stage.
 dim: 2
 pred_step: 0
 workers: 16
