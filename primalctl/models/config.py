@@ -162,6 +162,10 @@ class TrainConfig:
     gamma: float = 0.95
     lr: float = 3e-4
     lr_adapt_coeff: float = 5e-5  # PRIMAL: lr = lr0 / sqrt(1 + coeff * episodes)
+    # episodes of earlier stages counted into that schedule: lr = lr0 / sqrt(1 + coeff * (offset + episodes)).
+    # A stage started with --init (fresh counters) from a model trained E episodes with the same lr0 and coeff
+    # sets it to E, so that the stages together follow one schedule
+    lr_episode_offset: int = 0
     optimizer: Literal["nadam", "adam"] = "nadam"
     grad_clip: float = 10.0
     normalize_advantages: bool = True
@@ -226,7 +230,8 @@ class TrainConfig:
             p.append(f"pred_step: {self.pred_step} must be 0 or more")
         if self.lr <= 0:
             p.append(f"lr: {self.lr} must be positive")
-        p += [f"{k}: {getattr(self, k)} must be 0 or more" for k in ("lr_adapt_coeff", "il_focal_gamma")
+        p += [f"{k}: {getattr(self, k)} must be 0 or more"
+              for k in ("lr_adapt_coeff", "lr_episode_offset", "il_focal_gamma")
               if getattr(self, k) < 0]
         p += self._check_imitation()
         if not 0 <= self.ema_decay < 1:

@@ -189,7 +189,8 @@ class Trainer:
                         ema=None if self.ema is None else (self.ema.module.state_dict(), int(self.ema.n_averaged)))
 
     def lr(self) -> float:
-        return self.cfg.lr / math.sqrt(1.0 + self.cfg.lr_adapt_coeff * self.state.counters["episodes"])
+        episodes = self.cfg.lr_episode_offset + self.state.counters["episodes"]
+        return self.cfg.lr / math.sqrt(1.0 + self.cfg.lr_adapt_coeff * episodes)
 
     def _step(self, segs: list) -> tuple[dict[str, torch.Tensor], float, int]:
         batch = make_batch(segs, self.cfg.gamma, self.device)

@@ -390,7 +390,7 @@ def test_benchmark_training_configs_load():
 
     bench = Path(__file__).parents[2] / "benchmarks"
     configs = sorted(bench.glob("learning/*.yaml")) + sorted(bench.glob("suite/*.yaml"))
-    assert len(configs) == 24
+    assert len(configs) == 26
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
@@ -399,10 +399,12 @@ def test_benchmark_training_configs_load():
 @pytest.mark.parametrize("second, first, episodes", [
     ("continue-2d-pred2-heuristic-neighbours", "learn-2d-pred2-heuristic-neighbours", 130986),
     ("continue-2d-pred0-ema", "learn-2d-pred0-ema", 56727),
+    ("stage3-2d-pred2-heuristic-neighbours", "learn-2d-pred2-heuristic-neighbours", 130986 + 360513),
 ])
-def test_second_stage_configs_continue_the_first_stage(second, first, episodes):
-    """A second stage (--init from the first stage's model) is the first stage's recipe with PRIMAL's learning
-    rate schedule shifted by the first stage's episodes, so the two stages together follow one schedule."""
+def test_later_stage_configs_continue_the_first_stage(second, first, episodes):
+    """A later stage (--init from the earlier stages' model) is the first stage's recipe with PRIMAL's learning
+    rate schedule shifted by the earlier stages' episodes, so the stages together follow one schedule: either
+    with lr and lr_adapt_coeff derived by hand (session 10's second stages) or with lr_episode_offset."""
     import dataclasses
     import math
     from pathlib import Path
@@ -412,12 +414,31 @@ def test_second_stage_configs_continue_the_first_stage(second, first, episodes):
     learning = Path(__file__).parents[2] / "benchmarks" / "learning"
     a = load_yaml(TrainConfig, learning / f"{first}.yaml")
     b = load_yaml(TrainConfig, learning / f"{second}.yaml")
-    schedule = ("lr", "lr_adapt_coeff")
+    schedule = ("lr", "lr_adapt_coeff", "lr_episode_offset")
     assert {k: v for k, v in dataclasses.asdict(a).items() if k not in schedule} == \
         {k: v for k, v in dataclasses.asdict(b).items() if k not in schedule}
+    assert a.lr_episode_offset == 0
     for n in (0, 10_000, 100_000, 1_000_000):
         want = a.lr / math.sqrt(1 + a.lr_adapt_coeff * (episodes + n))
-        assert b.lr / math.sqrt(1 + b.lr_adapt_coeff * n) == pytest.approx(want, rel=2e-3)
+        assert b.lr / math.sqrt(1 + b.lr_adapt_coeff * (b.lr_episode_offset + n)) == pytest.approx(want, rel=2e-3)
+
+
+def test_lr_episode_offset_shifts_the_schedule_and_survives_resume(tmp_path):
+    import math
+
+    plain = Trainer(tiny(lr=0.001, lr_adapt_coeff=5e-5), tmp_path / "a", device="cpu")
+    short = {**TINY["world"], "max_steps": 8}  # episodes end within the budget
+    shifted = Trainer(tiny(lr=0.001, lr_adapt_coeff=5e-5, lr_episode_offset=60_000, world=short), tmp_path / "b",
+                      device="cpu")
+    assert plain.lr() == pytest.approx(0.001)
+    assert shifted.lr() == pytest.approx(0.001 / math.sqrt(1 + 5e-5 * 60_000)) == pytest.approx(0.0005)
+    shifted.train(Budget(steps=60))
+    episodes = shifted.state.counters["episodes"]
+    assert episodes > 0
+    again = Trainer(None, tmp_path / "b", device="cpu", resume=True)
+    assert again.lr() == pytest.approx(0.001 / math.sqrt(1 + 5e-5 * (60_000 + episodes)))
+    with pytest.raises(ConfigError, match="lr_episode_offset: -1 must be 0 or more"):
+        tiny(lr_episode_offset=-1)
 
 
 def test_dagger_labels_do_not_depend_on_agent_numbering():
