@@ -80,11 +80,17 @@ class PaddedGrid:
         return np.zeros(self.blocked.shape, dtype=np.int32)
 
     def components(self) -> np.ndarray:
-        """Connected-component label of every cell of the unpadded grid (-1 on obstacles)."""
-        labels = self.new_cell_map()
-        _native.label_components(self.blocked, self.pad, labels)
-        inner = tuple(slice(self.pad, -self.pad) for _ in range(self.dim))
-        return labels[inner]
+        """Connected-component label of every cell of the unpadded grid (-1 on obstacles); computed once per
+        grid and returned read-only (DAgger validates a world against it at every expert call)."""
+        cached = self.__dict__.get("_components")
+        if cached is None:
+            labels = self.new_cell_map()
+            _native.label_components(self.blocked, self.pad, labels)
+            inner = tuple(slice(self.pad, -self.pad) for _ in range(self.dim))
+            cached = labels[inner]
+            cached.flags.writeable = False
+            object.__setattr__(self, "_components", cached)
+        return cached
 
     def distances(self, sources: np.ndarray, targets: np.ndarray) -> np.ndarray:
         """Shortest 4/6-connected distances between paired positions; -1 where unreachable."""

@@ -74,11 +74,18 @@ class World:
         self._grid.append(grid)
         return grid
 
+    def with_agents(self, starts: np.ndarray, goals: np.ndarray) -> World:
+        """The same obstacle grid with other starts and goals, sharing this world's padded grids (and so their
+        connected components): the expert's per-state searches in DAgger build one of these per call."""
+        other = World(self.obstacles, starts, goals, self.name)
+        object.__setattr__(other, "_grid", self._grid)
+        return other
+
     def validate(self) -> World:
         """Raise WorldError naming the first agent and cell at fault; return self when the world is sound."""
         for name, cells in (("start", self.starts), ("goal", self.goals)):
             _check_inside(self.obstacles, cells, name)
-            _check_unique(cells, name)
+            _check_unique(self.obstacles.shape, cells, name)
         labels = self.padded().components()
         s_lab = labels[tuple(self.starts.T)]
         g_lab = labels[tuple(self.goals.T)]
@@ -104,10 +111,12 @@ def _check_inside(obstacles: np.ndarray, cells: np.ndarray, name: str) -> None:
         raise WorldError(f"agent {i}: {name} {_fmt(cells[i])} is on an obstacle")
 
 
-def _check_unique(cells: np.ndarray, name: str) -> None:
+def _check_unique(shape: tuple[int, ...], cells: np.ndarray, name: str) -> None:
+    """``cells`` lie inside ``shape`` (checked before)."""
     if len(cells) < 2:
         return
-    _, first, counts = np.unique(cells, axis=0, return_index=True, return_counts=True)
+    flat = np.ravel_multi_index(tuple(cells.T), shape)  # 1D keys: np.unique(axis=0) is ten times slower
+    _, first, counts = np.unique(flat, return_index=True, return_counts=True)
     dup = np.flatnonzero(counts > 1)
     if dup.size:
         cell = cells[first[dup[0]]]

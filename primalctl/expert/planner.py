@@ -44,8 +44,16 @@ def solve(
     accounting) and fails only this search with status "memory". Invalid input raises WorldError or
     ConfigError before any search.
     """
+    return solve_world(World(obstacles, starts, goals), inflation=inflation, time_limit=time_limit,
+                       memory_limit=memory_limit)
+
+
+def solve_world(world: World, *, inflation: float = 1.0, time_limit: float = 10.0,
+                memory_limit: int | None = None) -> Solution:
+    """``solve`` for a ``World``: the same checks and search, reusing the world's cached padded grid and
+    connected components (``World.with_agents`` shares them between searches on one obstacle grid)."""
     _check_options(inflation, time_limit, memory_limit)
-    world = World(obstacles, starts, goals).validate()
+    world.validate()
     grid = world.padded()
     t0 = time.perf_counter()
     status, cells, _cost, expanded, _mem, _planners = _native.expert_solve(

@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from primalctl.core.env import MAPFEnv
-from primalctl.expert import solve
+from primalctl.expert import solve_world
 from primalctl.models.actor import State, TeamActor
 from primalctl.models.config import TrainConfig
 from primalctl.models.prediction import select_actions, to_tensors
@@ -54,7 +54,8 @@ def sorted_plan(world, pos: np.ndarray, inflation: float, time_limit: float) -> 
     """The expert's plan (T+1, N, D) from ``pos`` for ``world``'s goals, searched with the agents given in
     row-major order of ``pos`` (returned in their own order); None when unsolved within ``time_limit``."""
     order = np.lexsort(pos.T[::-1])
-    sol = solve(world.obstacles, pos[order], world.goals[order], inflation=inflation, time_limit=time_limit)
+    sol = solve_world(world.with_agents(pos[order], world.goals[order]), inflation=inflation,
+                      time_limit=time_limit)
     return sol.paths[:, np.argsort(order)] if sol.solved else None
 
 

@@ -78,3 +78,18 @@ def test_too_many_agents():
 def test_bad_density():
     with pytest.raises(ConfigError, match="density 1.5 is outside"):
         random_obstacles(np.random.default_rng(0), (4, 4), 1.5)
+
+
+def test_worlds_with_other_agents_share_the_grid_and_its_components():
+    obstacles = np.zeros((4, 4), dtype=bool)
+    obstacles[:, 1] = True  # two regions: column 0 and columns 2-3
+    base = world([[0, 0], [0, 2]], [[3, 0], [3, 3]], obstacles)
+    moved = base.with_agents(np.array([[1, 0], [2, 2]]), np.array([[3, 0], [3, 3]]))
+    assert moved.padded() is base.padded()
+    assert moved.padded().components() is base.padded().components()  # computed once
+    assert not base.padded().components().flags.writeable
+    moved.validate()
+    with pytest.raises(WorldError, match=r"agent 0: goal \(3, 3\) is not reachable"):  # checked, not trusted
+        base.with_agents(np.array([[1, 0], [2, 2]]), np.array([[3, 3], [3, 0]])).validate()
+    with pytest.raises(WorldError, match=r"agents 0 and 1 share the start cell \(2, 2\)"):
+        base.with_agents(np.array([[2, 2], [2, 2]]), np.array([[3, 2], [3, 3]])).validate()

@@ -81,3 +81,20 @@ def test_parked_walls_cases(oracle, case):
         check(world, sol, w, opt)
         if w == 1.0:
             assert sol.sum_of_costs == opt
+
+
+def test_solve_world_is_solve_on_a_shared_grid():
+    """DAgger's labeller searches through ``solve_world`` with one grid per episode: the same plans as ``solve``."""
+    from primalctl.expert import solve_world
+
+    rng = np.random.default_rng(3)
+    for w in small_worlds(11, 40, 2):
+        a = solve(w.obstacles, w.starts, w.goals, inflation=1.0, time_limit=5.0)
+        order = rng.permutation(w.num_agents)
+        shared = w.with_agents(w.starts[order], w.goals[order])
+        b = solve_world(shared, inflation=1.0, time_limit=5.0)
+        c = solve(w.obstacles, w.starts[order], w.goals[order], inflation=1.0, time_limit=5.0)
+        assert a.status == b.status == c.status
+        assert b.sum_of_costs == a.sum_of_costs
+        if b.solved:
+            assert np.array_equal(b.paths, c.paths)
