@@ -36,6 +36,7 @@ class PaddedGrid:
     pad: int
     blocked: np.ndarray = field(init=False, repr=False)
     strides: np.ndarray = field(init=False, repr=False)
+    _components: np.ndarray | None = field(default=None, init=False, repr=False, compare=False)  # components()
 
     def __post_init__(self) -> None:
         obstacles = np.asarray(self.obstacles, dtype=bool)
@@ -82,7 +83,7 @@ class PaddedGrid:
     def components(self) -> np.ndarray:
         """Connected-component label of every cell of the unpadded grid (-1 on obstacles); computed once per
         grid and returned read-only (DAgger validates a world against it at every expert call)."""
-        cached = self.__dict__.get("_components")
+        cached = self._components
         if cached is None:
             labels = self.new_cell_map()
             _native.label_components(self.blocked, self.pad, labels)
