@@ -3,7 +3,9 @@
 - ``random_obstacles``: a uniform random obstacle grid with an exact obstacle count;
 - ``primal_params``: PRIMAL's training distribution of (side, density);
 - ``place_agents``: random distinct starts on free cells, each goal drawn from its start's connected
-  region (distinct goals), so every agent can reach its goal on its own.
+  region (distinct goals), so every agent can reach its goal on its own;
+- ``make_way_world``: a random world where some agents start on their own goal, on another agent's shortest
+  path, so that the other agent can pass only if they make way.
 """
 
 from __future__ import annotations
@@ -94,6 +96,52 @@ def random_world(
     obstacles = random_obstacles(rng, (size,) * dim, density)
     starts, goals = place_agents(rng, obstacles, num_agents)
     return World(obstacles, starts, goals, name=name)
+
+
+def make_way_world(
+    rng: np.random.Generator, dim: int, size: int, density: float, num_agents: int, on_goal: int, name: str = ""
+) -> World:
+    """``random_world`` where ``on_goal`` agents (the last ones; at most ``num_agents - 1``) start on their own
+    goal, at a cell of a shortest path of one of the other agents (the movers), chosen among its bottleneck
+    cells where it has any (cells that every shortest path of that mover crosses), so that the mover either
+    waits for them to step aside or takes a longer way. An agent keeps its random start and goal where no
+    mover's shortest path has a cell left that no other agent starts or ends on."""
+    world = random_world(rng, dim, size, density, num_agents, name=name)
+    k = min(int(on_goal), num_agents - 1)
+    if k <= 0:
+        return world
+    starts, goals = world.starts.copy(), world.goals.copy()
+    grid = PaddedGrid(world.obstacles, 1)
+    shape = world.obstacles.shape
+    movers = num_agents - k
+    taken = np.zeros(shape, dtype=bool)
+    taken[tuple(starts[:movers].T)] = True
+    taken[tuple(goals[:movers].T)] = True
+    candidates = []  # per mover: its bottleneck cells (or all its path cells), as flat indices
+    for m in range(movers):
+        ds, dg = grid.distance_map(starts[m]), grid.distance_map(goals[m])
+        length = ds[tuple(goals[m])]
+        on_path = (ds >= 0) & (dg >= 0) & (ds + dg == length)
+        levels = np.bincount(ds[on_path], minlength=length + 1)
+        bottleneck = on_path & (levels[np.clip(ds, 0, length)] == 1)
+        candidates.append((np.flatnonzero(bottleneck.ravel()), np.flatnonzero(on_path.ravel())))
+    flat_taken = taken.ravel()
+    for j in range(movers, num_agents):
+        for m in rng.permutation(movers):
+            cells = next((c[~flat_taken[c]] for c in candidates[m] if (~flat_taken[c]).any()), None)
+            if cells is not None:
+                cell = int(cells[rng.integers(cells.size)])
+                starts[j] = goals[j] = np.unravel_index(cell, shape)
+                flat_taken[cell] = True
+                break
+        else:  # no free path cell: a random start and goal, kept clear of what is placed so far
+            if taken[tuple(starts[j])] or taken[tuple(goals[j])]:
+                free = np.flatnonzero(~flat_taken & ~world.obstacles.ravel())
+                cell = int(free[rng.integers(free.size)])
+                starts[j] = goals[j] = np.unravel_index(cell, shape)
+            flat_taken[np.ravel_multi_index(tuple(starts[j]), shape)] = True
+            flat_taken[np.ravel_multi_index(tuple(goals[j]), shape)] = True
+    return World(world.obstacles, starts, goals, name=name)
 
 
 def primal_world(rng: np.random.Generator, dim: int, num_agents: int, name: str = "") -> World:

@@ -96,9 +96,18 @@ class WorldConfig:
     # channel 2 as PRIMAL fills it: the goals of the other agents in view, clamped onto the view border when
     # outside it; off: every other agent's goal that lies inside the view (the models shipped so far)
     neighbour_goals: bool = False
+    # share of each generated world's agents that start on their own goal, on a shortest path of another agent
+    # (generators.make_way_world): states where an agent already home must step aside, which PRIMAL's
+    # uniform worlds rarely show at small team sizes. The count per world is the share times the team,
+    # rounded up or down at random to keep the mean; at least one agent moves. 0: off (uniform placement)
+    on_goal: float = 0.0
 
     def _check(self) -> list[str]:
         p = []
+        if not 0.0 <= self.on_goal < 1.0:
+            p.append(f"on_goal: {self.on_goal} must be a share in [0, 1), e.g. 0.25 (0 turns it off)")
+        if self.on_goal and self.distribution == "primal":
+            p.append("on_goal: only used with distribution uniform or grid (set one, or leave on_goal out)")
         lists = {"sizes": self.sizes, "densities": self.densities, "teams": self.teams}
         if self.distribution != "grid":
             p += [f"{k}: only used with distribution: grid (leave it out or set distribution: grid)"

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from primalctl.core.dataset import Dataset
-from primalctl.core.generators import primal_world, random_world
+from primalctl.core.generators import make_way_world, primal_world, random_world
 from primalctl.core.grid import action_deltas
 from primalctl.core.world import World
 from primalctl.errors import DatasetError
@@ -55,8 +55,12 @@ class WorldSource:
             return primal_world(rng, self.cfg.dim, w.agents)
         if w.distribution == "grid":
             size, density, team = self.cells[int(rng.integers(len(self.cells)))]
-            return random_world(rng, self.cfg.dim, size, density, team)
-        return random_world(rng, self.cfg.dim, w.size, w.density, w.agents)
+        else:
+            size, density, team = w.size, w.density, w.agents
+        if w.on_goal:
+            home = int(np.floor(w.on_goal * team + rng.random()))  # mean on_goal * team
+            return make_way_world(rng, self.cfg.dim, size, density, team, home)
+        return random_world(rng, self.cfg.dim, size, density, team)
 
     def demonstration(self, rng: np.random.Generator) -> tuple[World, np.ndarray] | None:
         """A world with expert paths, or None when the expert could not solve one in time."""

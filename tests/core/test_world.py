@@ -3,7 +3,14 @@
 import numpy as np
 import pytest
 
-from primalctl.core.generators import place_agents, primal_params, random_obstacles, random_world
+from primalctl.core.generators import (
+    make_way_world,
+    place_agents,
+    primal_params,
+    random_obstacles,
+    random_world,
+)
+from primalctl.core.grid import PaddedGrid
 from primalctl.core.world import World
 from primalctl.errors import ConfigError, WorldError
 
@@ -93,3 +100,29 @@ def test_worlds_with_other_agents_share_the_grid_and_its_components():
         base.with_agents(np.array([[1, 0], [2, 2]]), np.array([[3, 3], [3, 0]])).validate()
     with pytest.raises(WorldError, match=r"agents 0 and 1 share the start cell \(2, 2\)"):
         base.with_agents(np.array([[2, 2], [2, 2]]), np.array([[3, 2], [3, 3]])).validate()
+
+
+def test_make_way_worlds_put_agents_at_home_on_the_others_shortest_paths():
+    rng = np.random.default_rng(4)
+    homes_on_bottleneck = 0
+    for _ in range(40):
+        w = make_way_world(rng, 2, 10, 0.2, 6, 2).validate()
+        assert len({tuple(s) for s in w.starts}) == 6 and len({tuple(g) for g in w.goals}) == 6
+        grid = PaddedGrid(w.obstacles, 1)
+        maps = [(grid.distance_map(s), grid.distance_map(g)) for s, g in zip(w.starts[:4], w.goals[:4], strict=True)]
+        for home in w.starts[4:]:
+            assert tuple(home) not in {tuple(c) for c in np.concatenate([w.starts[:4], w.goals[:4]])}
+            on = [ds[tuple(home)] + dg[tuple(home)] == ds[tuple(g)]
+                  for (ds, dg), g in zip(maps, w.goals[:4], strict=True)]
+            assert any(on)  # on a shortest path of a mover
+            for (ds, dg), g, flag in zip(maps, w.goals[:4], on, strict=True):
+                level = (ds >= 0) & (dg >= 0) & (ds + dg == ds[tuple(g)]) & (ds == ds[tuple(home)])
+                homes_on_bottleneck += bool(flag and level.sum() == 1)
+        np.testing.assert_array_equal(w.starts[4:], w.goals[4:])
+    assert homes_on_bottleneck > 40  # most sit where every shortest path of some mover passes
+    capped = make_way_world(np.random.default_rng(0), 2, 6, 0.0, 3, 5)  # at least one agent moves
+    assert (capped.starts == capped.goals).all(axis=1).sum() == 2
+    same = make_way_world(np.random.default_rng(0), 2, 6, 0.1, 3, 0)
+    plain = random_world(np.random.default_rng(0), 2, 6, 0.1, 3)
+    for a, b in ((same.obstacles, plain.obstacles), (same.starts, plain.starts), (same.goals, plain.goals)):
+        np.testing.assert_array_equal(a, b)

@@ -367,6 +367,27 @@ def test_grid_distribution_skips_only_the_teams_too_big_for_a_world():
     assert seen == {(10, 4), (20, 4), (20, 64)}
 
 
+def test_on_goal_worlds_start_that_share_of_agents_at_home_and_train(tmp_path):
+    import numpy as np
+
+    from primalctl.models.worlds import WorldSource
+
+    cfg = tiny(world={**TINY["world"], "distribution": "grid", "sizes": [8], "densities": [0.1], "teams": [3, 5],
+                      "on_goal": 0.3})
+    source, rng = WorldSource(cfg), np.random.default_rng(0)
+    home = {3: [], 5: []}
+    for _ in range(400):
+        w = source.world(rng)
+        at_home = (w.starts == w.goals).all(axis=1)
+        home[w.num_agents].append(int(np.argmin(at_home[::-1])))  # the last agents; a mover rarely starts home
+    # 0.9 and 1.5 agents, rounded up or down at random
+    assert np.isin(home[3], [0, 1]).mean() > 0.97 and np.isin(home[5], [1, 2]).mean() > 0.97
+    assert abs(np.mean(home[3]) - 0.9) < 0.06 and abs(np.mean(home[5]) - 1.5) < 0.08
+    tr = Trainer(cfg, tmp_path / "run", device="cpu")
+    tr.train(Budget(steps=40))
+    assert read_checkpoint(tmp_path / "run" / "checkpoint.pt")["counters"]["samples"] >= 40
+
+
 @pytest.mark.parametrize("world, message", [
     ({"distribution": "grid", "sizes": [10], "densities": [0.3], "teams": [64]}, "world.teams: 64 agents fit no world"),
     ({"distribution": "grid", "sizes": [4, 20], "densities": [0.0], "teams": [16]}, "world.sizes: side 4 fits none"),
@@ -377,6 +398,8 @@ def test_grid_distribution_skips_only_the_teams_too_big_for_a_world():
     ({"distribution": "uniform", "size": 6, "density": 0.2, "agents": 20}, "world.agents: 20 agents need about"),
     ({"distribution": "uniform", "density": 1.5}, "world.density: density 1.5 is outside"),
     ({"distribution": "uniform", "size": 1}, "world.size: 1 must be at least 2"),
+    ({"distribution": "uniform", "on_goal": 1.0}, r"world.on_goal: 1.0 must be a share in \[0, 1\)"),
+    ({"distribution": "primal", "on_goal": 0.2}, "world.on_goal: only used with distribution uniform or grid"),
 ])
 def test_bad_grid_distributions_name_the_key(world, message):
     with pytest.raises(ConfigError, match=message):
@@ -390,7 +413,7 @@ def test_benchmark_training_configs_load():
 
     bench = Path(__file__).parents[2] / "benchmarks"
     configs = sorted(bench.glob("learning/*.yaml")) + sorted(bench.glob("suite/*.yaml"))
-    assert len(configs) == 26
+    assert len(configs) == 27
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
