@@ -1,7 +1,7 @@
 """The docs' suite tables from `primalctl eval` results: merge results.json files, print a markdown table.
 
 Usage: python benchmarks/suite/table.py RESULTS.json [RESULTS.json ...] [--baseline RESULTS.json ...]
-       [--versus RESULTS.json ... --versus-label NAME]
+       [--versus RESULTS.json ... --versus-label NAME] [--csv OUT.csv]
 
 Each file is an eval's results.json or results.csv. Cells are matched on (dim, size, density, agents); a
 later file's cell replaces an earlier one's. The baseline column comes from the cells' own baseline or,
@@ -11,7 +11,9 @@ Below the table it counts the target cells of issue 5 (side 20 or 40, density up
 64) where the policy's success is at or above PRIMAL's published rate, so the docs quote a computed
 count, not a hand count. With --versus (another model's runs on the same instances, e.g. the model before
 fine-tuning), a column of its success, and below the table the cells where the policy does better and worse
-and both means, over the target cells and over all cells the two share.
+and both means, over the target cells and over all cells the two share. With --csv, the merged cells are also
+written to one CSV (the docs' raw files under docs/suite/), sorted by side, density and team, with the columns
+of the first cell.
 """
 
 import argparse
@@ -61,8 +63,11 @@ def main() -> None:
     ap.add_argument("--baseline-label", default="ODrM*", help="the baseline column's title (say its settings)")
     ap.add_argument("--versus", nargs="*", type=Path, default=[], help="another model's results, same instances")
     ap.add_argument("--versus-label", default="before", help="the --versus column's title")
+    ap.add_argument("--csv", type=Path, help="also write the merged cells to this CSV")
     args = ap.parse_args()
     pol, base, vs = cells(args.results), cells(args.baseline), cells(args.versus)
+    if args.csv:
+        write_csv(args.csv, [pol[k] for k in sorted(pol)])
     dims = {key[0] for key in pol}
     if len(dims) > 1:
         raise SystemExit(f"the results mix dimensions {sorted(dims)}; make one table per dimension")
@@ -97,6 +102,20 @@ def main() -> None:
         print("\nno target cells with a published rate here (PRIMAL published 2D only)")
     if vs:
         compare(pol, vs, args.versus_label)
+
+
+def write_csv(path: Path, rows: list[dict]) -> None:
+    fields = list(rows[0])
+    extra = sorted({k for r in rows for k in r} - set(fields))
+    if extra:
+        raise SystemExit(f"the results do not share their columns ({', '.join(extra)} not in all); "
+                         "merge runs of one primalctl version")
+    tmp = path.with_name(path.name + ".part")
+    with tmp.open("w", newline="") as f:
+        out = csv.DictWriter(f, fields)
+        out.writeheader()
+        out.writerows({k: "" if r.get(k) is None else r[k] for k in fields} for r in rows)
+    tmp.replace(path)
 
 
 def is_target(key) -> bool:

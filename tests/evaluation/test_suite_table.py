@@ -40,3 +40,19 @@ def test_reads_results_csv_and_names_a_missing_file(tmp_path):
     assert "| 20 | 0.0 | 4 | 20 | 75% | 100% |" in out.stdout
     res = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path / "none.json")], capture_output=True, text=True)
     assert res.returncode != 0 and "none.json: no such file" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_writes_the_merged_cells_sorted_to_one_csv(tmp_path):
+    import csv
+
+    a = _write(tmp_path / "a.json", [_cell(40, 0.1, 8, 0.5, 1.0)])
+    b = _write(tmp_path / "b.json", [_cell(20, 0.2, 4, 0.25, None), _cell(20, 0.0, 4, 1.0, 1.0)])
+    out = tmp_path / "merged.csv"
+    subprocess.run([sys.executable, str(SCRIPT), str(a), str(b), "--csv", str(out)], capture_output=True, text=True,
+                   check=True)
+    rows = list(csv.DictReader(out.open()))
+    assert [(r["size"], r["density"], r["agents"]) for r in rows] == [("20", "0.0", "4"), ("20", "0.2", "4"),
+                                                                      ("40", "0.1", "8")]
+    assert rows[1]["success_rate"] == "0.25" and rows[1]["primal_published_success"] == ""
+    again = subprocess.run([sys.executable, str(SCRIPT), str(out)], capture_output=True, text=True, check=True)
+    assert "| 20 | 0.2 | 4 | 20 | 25% | - |" in again.stdout  # the CSV reads back as the table's input
