@@ -104,8 +104,8 @@ def make_way_world(
     """``random_world`` where ``on_goal`` agents (the last ones; at most ``num_agents - 1``) start on their own
     goal, at a cell of a shortest path of one of the other agents (the movers), chosen among its bottleneck
     cells where it has any (cells that every shortest path of that mover crosses), so that the mover either
-    waits for them to step aside or takes a longer way. An agent keeps its random start and goal where no
-    mover's shortest path has a cell left that no other agent starts or ends on."""
+    waits for them to step aside or takes a longer way. Where no mover's shortest path has a cell left that no
+    other agent starts or ends on, the agent starts on its goal at a random free cell."""
     world = random_world(rng, dim, size, density, num_agents, name=name)
     k = min(int(on_goal), num_agents - 1)
     if k <= 0:
@@ -117,6 +117,7 @@ def make_way_world(
     taken = np.zeros(shape, dtype=bool)
     taken[tuple(starts[:movers].T)] = True
     taken[tuple(goals[:movers].T)] = True
+    flat_taken = taken.ravel()  # a view: marks the cells placed so far
     candidates = []  # per mover: its bottleneck cells (or all its path cells), as flat indices
     for m in range(movers):
         ds, dg = grid.distance_map(starts[m]), grid.distance_map(goals[m])
@@ -125,7 +126,6 @@ def make_way_world(
         levels = np.bincount(ds[on_path], minlength=length + 1)
         bottleneck = on_path & (levels[np.clip(ds, 0, length)] == 1)
         candidates.append((np.flatnonzero(bottleneck.ravel()), np.flatnonzero(on_path.ravel())))
-    flat_taken = taken.ravel()
     for j in range(movers, num_agents):
         for m in rng.permutation(movers):
             cells = next((c[~flat_taken[c]] for c in candidates[m] if (~flat_taken[c]).any()), None)
@@ -134,13 +134,11 @@ def make_way_world(
                 starts[j] = goals[j] = np.unravel_index(cell, shape)
                 flat_taken[cell] = True
                 break
-        else:  # no free path cell: a random start and goal, kept clear of what is placed so far
-            if taken[tuple(starts[j])] or taken[tuple(goals[j])]:
-                free = np.flatnonzero(~flat_taken & ~world.obstacles.ravel())
-                cell = int(free[rng.integers(free.size)])
-                starts[j] = goals[j] = np.unravel_index(cell, shape)
-            flat_taken[np.ravel_multi_index(tuple(starts[j]), shape)] = True
-            flat_taken[np.ravel_multi_index(tuple(goals[j]), shape)] = True
+        else:  # no mover's path has a cell left: at home on a random free cell instead
+            free = np.flatnonzero(~flat_taken & ~world.obstacles.ravel())
+            cell = int(free[rng.integers(free.size)])
+            starts[j] = goals[j] = np.unravel_index(cell, shape)
+            flat_taken[cell] = True
     return World(world.obstacles, starts, goals, name=name)
 
 

@@ -120,6 +120,10 @@ def test_make_way_worlds_put_agents_at_home_on_the_others_shortest_paths():
                 homes_on_bottleneck += bool(flag and level.sum() == 1)
         np.testing.assert_array_equal(w.starts[4:], w.goals[4:])
     assert homes_on_bottleneck > 40  # most sit where every shortest path of some mover passes
+    for seed in range(20):  # on 2x2, an adjacent mover's path has no cell between: home on a free cell
+        tiny = make_way_world(np.random.default_rng(seed), 2, 2, 0.0, 2, 1).validate()
+        assert (tiny.starts[1] == tiny.goals[1]).all() and tuple(tiny.starts[1]) not in {
+            tuple(tiny.starts[0]), tuple(tiny.goals[0])}
     capped = make_way_world(np.random.default_rng(0), 2, 6, 0.0, 3, 5)  # at least one agent moves
     assert (capped.starts == capped.goals).all(axis=1).sum() == 2
     same = make_way_world(np.random.default_rng(0), 2, 6, 0.1, 3, 0)
