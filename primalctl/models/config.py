@@ -175,6 +175,11 @@ class TrainConfig:
     # A stage started with --init (fresh counters) from a model trained E episodes with the same lr0 and coeff
     # sets it to E, so that the stages together follow one schedule
     lr_episode_offset: int = 0
+    # critic warm-up: for this run's first N updates (counted from its first, so a stage started with --init
+    # begins with it; --resume does not repeat it) the RL episodes train the value head alone: no policy-gradient
+    # or entropy term, and the value loss does not reach the layers the policy shares. For RL after imitation-only
+    # training, whose value head never learned: its first advantages are noise (docs/results.md)
+    critic_warmup: int = 0
     optimizer: Literal["nadam", "adam"] = "nadam"
     grad_clip: float = 10.0
     normalize_advantages: bool = True
@@ -240,7 +245,7 @@ class TrainConfig:
         if self.lr <= 0:
             p.append(f"lr: {self.lr} must be positive")
         p += [f"{k}: {getattr(self, k)} must be 0 or more"
-              for k in ("lr_adapt_coeff", "lr_episode_offset", "il_focal_gamma")
+              for k in ("lr_adapt_coeff", "lr_episode_offset", "il_focal_gamma", "critic_warmup")
               if getattr(self, k) < 0]
         p += self._check_imitation()
         if not 0 <= self.ema_decay < 1:

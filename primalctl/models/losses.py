@@ -94,8 +94,10 @@ def _focus(logp: torch.Tensor, gamma: float) -> torch.Tensor | float:
     return 1.0 if gamma == 0 else (1.0 - logp.exp()).clamp(min=0.0) ** gamma
 
 
-def compute_losses(model: torch.nn.Module, batch: Batch, cfg: TrainConfig) -> dict[str, torch.Tensor]:
-    """``model`` maps (view, goal, state) sequences to NetOutput (PrimalNet.forward_sequence or its DDP)."""
+def compute_losses(model: torch.nn.Module, batch: Batch, cfg: TrainConfig,
+                   critic_only: bool = False) -> dict[str, torch.Tensor]:
+    """``model`` maps (view, goal, state) sequences to NetOutput (PrimalNet.forward_sequence or its DDP).
+    ``critic_only`` (the critic warm-up): the total leaves out the policy-gradient and entropy terms."""
     out = model(batch.view, batch.goal, batch.state0, batch.mask)
     w = cfg.loss
     mask = batch.mask.flatten()
@@ -126,7 +128,8 @@ def compute_losses(model: torch.nn.Module, batch: Batch, cfg: TrainConfig) -> di
             out.blocking, batch.blocking.flatten(), reduction="none"), mask),
         "imitation": _mean(-logp_il * _focus(logp_il, cfg.il_focal_gamma), il),
     }
-    losses["total"] = (losses["policy"] + w.value * losses["value"] - w.entropy * losses["entropy"]
+    actor = 0.0 if critic_only else losses["policy"] - w.entropy * losses["entropy"]
+    losses["total"] = (actor + w.value * losses["value"]
                        + w.valid * losses["valid"] + w.blocking * losses["blocking"]
                        + w.imitation * losses["imitation"])
     return losses

@@ -60,6 +60,7 @@ class PrimalNet(nn.Module):
         super().__init__()
         self.spec = spec
         self.cfg = cfg.resolved()
+        self.value_detached = False  # the value head reads the LSTM output without passing gradients into it
         hidden, lstm = self.cfg.size("hidden"), self.cfg.size("lstm")
         self.encoder = Encoder(spec, self.cfg)
         self.goal = nn.Sequential(nn.Linear(spec.goal_size, self.cfg.size("goal_features")), nn.ReLU())
@@ -115,7 +116,8 @@ class PrimalNet(nn.Module):
         return self._heads(out.flatten(0, 1), state)
 
     def _heads(self, h: torch.Tensor, state: tuple[torch.Tensor, torch.Tensor]) -> NetOutput:
-        return NetOutput(self.policy(h), self.value(h).squeeze(-1), self.block(h).squeeze(-1), state)
+        value = self.value(h.detach() if self.value_detached else h).squeeze(-1)
+        return NetOutput(self.policy(h), value, self.block(h).squeeze(-1), state)
 
 
 def build_network(spec: ObservationSpec, cfg: ModelConfig) -> PrimalNet:

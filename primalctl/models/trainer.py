@@ -196,7 +196,9 @@ class Trainer:
         batch = make_batch(segs, self.cfg.gamma, self.device)
         if batch is None:
             return {}, 0.0, 0
-        losses = compute_losses(self.model, batch, self.cfg)
+        warmup = self.state.counters["updates"] < self.cfg.critic_warmup
+        self.net.value_detached = warmup
+        losses = compute_losses(self.model, batch, self.cfg, critic_only=warmup)
         self.optimizer.zero_grad(set_to_none=True)
         losses["total"].backward()
         grad_norm = torch.nn.utils.clip_grad_norm_(self.net.parameters(), self.cfg.grad_clip)

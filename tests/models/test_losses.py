@@ -44,3 +44,30 @@ def test_imitation_loss_is_the_mean_focal_cross_entropy_of_the_expert_actions(ga
 def test_negative_focal_gamma_is_an_error_naming_the_key():
     with pytest.raises(ConfigError, match="il_focal_gamma: -1.0 must be 0 or more"):
         load_config(TrainConfig, {"il_focal_gamma": -1.0})
+
+
+def test_critic_warmup_trains_the_value_head_alone_on_rl_steps():
+    """``critic_warmup``: RL steps leave out the policy-gradient and entropy terms, and the value loss reaches the
+    value head only; outside it the value loss also trains the shared layers."""
+    torch.manual_seed(0)
+    spec = ObservationSpec(2, 5, 0)
+    net = build_network(spec, ModelConfig("small"))
+    batch = _batch(spec, net)
+    batch = Batch(**{**batch.__dict__, "imitation": torch.zeros_like(batch.imitation),
+                     "returns": torch.full_like(batch.returns, 5.0)})  # RL steps with returns far from V
+    cfg = load_config(TrainConfig, {})
+    shared = [p for n, p in net.named_parameters() if not n.startswith(("value.", "policy.", "block."))]
+    for warm in (False, True):
+        net.zero_grad(set_to_none=True)
+        net.value_detached = warm
+        losses = compute_losses(net.forward_sequence, batch, cfg, critic_only=warm)
+        actor = losses["policy"] - cfg.loss.entropy * losses["entropy"]
+        w = cfg.loss
+        rest = w.value * losses["value"] + w.valid * losses["valid"] + w.blocking * losses["blocking"]
+        assert losses["total"].item() == pytest.approx((rest + (0 if warm else actor)).item(), rel=1e-5)
+        losses["value"].backward()
+        assert net.value.weight.grad.abs().sum() > 0
+        reached = any(p.grad is not None and p.grad.abs().sum() > 0 for p in shared)
+        assert reached is not warm
+    with pytest.raises(ConfigError, match="critic_warmup: -1 must be 0 or more"):
+        load_config(TrainConfig, {"critic_warmup": -1})

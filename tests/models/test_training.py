@@ -577,3 +577,16 @@ def test_neighbour_goals_train_checkpoint_evaluate_and_refuse_a_mismatched_init(
     assert run_episode(policy, world, 20).steps >= 1  # the environment follows the network's observation
     with pytest.raises(ConfigError, match="world.neighbour_goals"):
         Trainer(tiny(init=str(tmp_path / "run" / "checkpoint.pt")), tmp_path / "ft", device="cpu")
+
+
+def test_critic_warmup_covers_this_runs_first_updates_and_is_not_repeated_on_resume(tmp_path):
+    tr = Trainer(tiny(il_prob=0.5, critic_warmup=3), tmp_path / "run", device="cpu")
+    flags = []
+    for _ in range(5):
+        tr.update()
+        flags.append(tr.net.value_detached)
+    assert flags == [True, True, True, False, False]
+    tr.save()
+    again = Trainer(None, tmp_path / "run", device="cpu", resume=True)
+    again.update()
+    assert again.net.value_detached is False
