@@ -19,7 +19,8 @@ lr: 0.001
 lr_episode_offset: 491499
 grad_clip: 40.0
 il_prob: 0.5
-critic_warmup: 60
+critic_warmup: 150
+critic_warmup_lr: 0.05
 il_mode: dagger
 dagger_greedy: 1.0
 expert_inflation: 1.0

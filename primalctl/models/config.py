@@ -180,6 +180,10 @@ class TrainConfig:
     # or entropy term, and the value loss does not reach the layers the policy shares. For RL after imitation-only
     # training, whose value head never learned: its first advantages are noise (docs/results.md)
     critic_warmup: int = 0
+    # the value head's learning rate during that warm-up (0: the schedule's, like the rest). Nadam moves each weight
+    # by about the rate per step, so at a late stage's rate the head takes thousands of updates to reach returns
+    # of order 10
+    critic_warmup_lr: float = 0.0
     optimizer: Literal["nadam", "adam"] = "nadam"
     grad_clip: float = 10.0
     normalize_advantages: bool = True
@@ -242,11 +246,7 @@ class TrainConfig:
             p.append(f"dim: {self.dim} is not supported, use 2 or 3")
         if self.pred_step < 0:
             p.append(f"pred_step: {self.pred_step} must be 0 or more")
-        if self.lr <= 0:
-            p.append(f"lr: {self.lr} must be positive")
-        p += [f"{k}: {getattr(self, k)} must be 0 or more"
-              for k in ("lr_adapt_coeff", "lr_episode_offset", "il_focal_gamma", "critic_warmup")
-              if getattr(self, k) < 0]
+        p += self._check_rates()
         p += self._check_imitation()
         if not 0 <= self.ema_decay < 1:
             p.append(f"ema_decay: {self.ema_decay} must be in [0, 1) (0 turns the weight average off)")
@@ -264,6 +264,15 @@ class TrainConfig:
             p.append(f"world.view_size: {self.world.view_size} must be odd and at least 3")
         if (fit := self.world.fit_problem(self.dim)) is not None:
             p.append(fit)
+        return p
+
+    def _check_rates(self) -> list[str]:
+        p = [] if self.lr > 0 else [f"lr: {self.lr} must be positive"]
+        p += [f"{k}: {getattr(self, k)} must be 0 or more"
+              for k in ("lr_adapt_coeff", "lr_episode_offset", "il_focal_gamma", "critic_warmup", "critic_warmup_lr")
+              if getattr(self, k) < 0]
+        if self.critic_warmup_lr and not self.critic_warmup:
+            p.append("critic_warmup_lr: only used with critic_warmup (set the warm-up's updates, or leave it out)")
         return p
 
     def _check_imitation(self) -> list[str]:

@@ -155,7 +155,15 @@ class Trainer:
 
     def _optimizer(self) -> torch.optim.Optimizer:
         cls = torch.optim.NAdam if self.cfg.optimizer == "nadam" else torch.optim.Adam
-        return cls(self.net.parameters(), lr=self.cfg.lr)
+        if not self.cfg.critic_warmup:
+            return cls(self.net.parameters(), lr=self.cfg.lr)
+        head = list(self.net.value.parameters())  # its own group: critic_warmup_lr applies to it alone
+        rest = [p for p in self.net.parameters() if all(p is not h for h in head)]
+        return cls([{"params": rest}, {"params": head, "critic": True}], lr=self.cfg.lr)
+
+    def _warming(self) -> bool:
+        """Whether this update is in the critic warm-up (``critic_warmup``)."""
+        return self.state.counters["updates"] < self.cfg.critic_warmup
 
     def _average(self, payload: dict[str, Any] | None) -> torch.optim.swa_utils.AveragedModel | None:
         """The weights' exponential moving average (``ema_decay``), continued from ``payload`` when resuming."""
@@ -196,7 +204,7 @@ class Trainer:
         batch = make_batch(segs, self.cfg.gamma, self.device)
         if batch is None:
             return {}, 0.0, 0
-        warmup = self.state.counters["updates"] < self.cfg.critic_warmup
+        warmup = self._warming()
         self.net.value_detached = warmup
         losses = compute_losses(self.model, batch, self.cfg, critic_only=warmup)
         self.optimizer.zero_grad(set_to_none=True)
@@ -221,8 +229,9 @@ class Trainer:
         """An RL rollout with its gradient step, then the imitation episodes owed with theirs (as PRIMAL's A3C
         workers, which apply one gradient step per imitation episode, apart from RL); returns the logged row."""
         t0 = time.perf_counter()
+        warm_lr = self.cfg.critic_warmup_lr if self._warming() else 0.0
         for group in self.optimizer.param_groups:
-            group["lr"] = self.lr()
+            group["lr"] = warm_lr if warm_lr and group.get("critic") else self.lr()
         losses, grad_norm, samples, stats = {}, 0.0, 0, []
         if self.cfg.il_mode == "dagger":  # RL and DAgger episodes share the workers' lock-step rollouts
             segs, stats = self.collector.collect()

@@ -580,13 +580,20 @@ def test_neighbour_goals_train_checkpoint_evaluate_and_refuse_a_mismatched_init(
 
 
 def test_critic_warmup_covers_this_runs_first_updates_and_is_not_repeated_on_resume(tmp_path):
-    tr = Trainer(tiny(il_prob=0.5, critic_warmup=3), tmp_path / "run", device="cpu")
-    flags = []
+    tr = Trainer(tiny(il_prob=0.5, critic_warmup=3, critic_warmup_lr=0.05), tmp_path / "run", device="cpu")
+    flags, rates = [], []
     for _ in range(5):
         tr.update()
         flags.append(tr.net.value_detached)
+        rates.append([g["lr"] for g in tr.optimizer.param_groups])
     assert flags == [True, True, True, False, False]
+    head = tr.optimizer.param_groups[1]["params"]
+    assert len(head) == 2 and all(any(p is q for q in tr.net.value.parameters()) for p in head)
+    assert [r[1] for r in rates[:3]] == [0.05] * 3 and all(r[0] < 0.05 for r in rates)
+    assert all(r[1] == r[0] for r in rates[3:])  # then the schedule, as the rest
     tr.save()
     again = Trainer(None, tmp_path / "run", device="cpu", resume=True)
     again.update()
     assert again.net.value_detached is False
+    with pytest.raises(ConfigError, match="critic_warmup_lr: only used with critic_warmup"):
+        tiny(critic_warmup_lr=0.01)
