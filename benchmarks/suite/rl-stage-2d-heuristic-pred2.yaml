@@ -6,11 +6,12 @@
 # Otherwise benchmarks/learning/stage3-2d-pred2-heuristic-neighbours.yaml, PRIMAL's learning-rate schedule
 # continued over the first two stages' 491,499 episodes. On both cores:
 # OMP_NUM_THREADS=1 torchrun --standalone --nproc-per-node 2 --no-python primalctl train --config THIS \
-#   --init primalctl/models/shipped/primal-2d-pred2-heuristic.pt --out RUN --minutes 30 --device cpu
-# Measured only in short probes (session 12, docs/results.md). Without critic_warmup the training success fell
+#   --init primalctl/models/shipped/primal-2d-pred2-heuristic.pt --out RUN --minutes 18 --device cpu
+# Session 12 (docs/results.md). Without critic_warmup the training success fell
 # from 100% to 63% in 45 updates: the shipped model's value head was never trained (value loss 181 at the
 # start). With critic_warmup: 60 it held at 97-98% through the warm-up, but the value loss had only fallen to
-# about 148, and success fell to 73-87% once the policy term came back: the warm-up is too short at this rate.
+# about 148, and success fell to 73-87% once the policy term came back. With critic_warmup: 150 at
+# critic_warmup_lr: 0.05 (as here) it held at 96-97% after the warm-up.
 dim: 2
 pred_step: 2
 workers: 16
