@@ -21,6 +21,8 @@ import csv
 import json
 from pathlib import Path
 
+from primalctl.evaluation.report import write_rows_csv
+
 
 def _number(text: str):
     if text == "":
@@ -110,12 +112,7 @@ def write_csv(path: Path, rows: list[dict]) -> None:
     if extra:
         raise SystemExit(f"the results do not share their columns ({', '.join(extra)} not in all); "
                          "merge runs of one primalctl version")
-    tmp = path.with_name(path.name + ".part")
-    with tmp.open("w", newline="") as f:
-        out = csv.DictWriter(f, fields)
-        out.writeheader()
-        out.writerows({k: "" if r.get(k) is None else r[k] for k in fields} for r in rows)
-    tmp.replace(path)
+    write_rows_csv(rows, path)  # as eval writes its results.csv
 
 
 def is_target(key) -> bool:

@@ -101,9 +101,14 @@ def _csv_text(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
-def write_csv(result: EvalResult, path: Path) -> Path:
-    _atomic_text(path, _csv_text(result.rows()))
+def write_rows_csv(rows: list[dict], path: Path) -> Path:
+    """Rows as the eval's CSVs hold them (the union of their keys as columns), written atomically."""
+    _atomic_text(path, _csv_text(rows))
     return path
+
+
+def write_csv(result: EvalResult, path: Path) -> Path:
+    return write_rows_csv(result.rows(), path)
 
 
 def episode_rows(result: EvalResult) -> list[dict]:
@@ -124,8 +129,7 @@ def episode_rows(result: EvalResult) -> list[dict]:
 
 
 def write_episodes_csv(result: EvalResult, path: Path) -> Path:
-    _atomic_text(path, _csv_text(episode_rows(result)))
-    return path
+    return write_rows_csv(episode_rows(result), path)
 
 
 def save_paths(result: EvalResult, path: Path, policy_name: str) -> Path:
