@@ -111,13 +111,12 @@ def make_way_world(
     if k <= 0:
         return world
     starts, goals = world.starts.copy(), world.goals.copy()
-    grid = PaddedGrid(world.obstacles, 1)
+    grid = world.padded()
     shape = world.obstacles.shape
     movers = num_agents - k
-    taken = np.zeros(shape, dtype=bool)
-    taken[tuple(starts[:movers].T)] = True
-    taken[tuple(goals[:movers].T)] = True
-    flat_taken = taken.ravel()  # a view: marks the cells placed so far
+    taken = np.zeros(world.obstacles.size, dtype=bool)  # flat: the cells placed so far
+    taken[np.ravel_multi_index(tuple(starts[:movers].T), shape)] = True
+    taken[np.ravel_multi_index(tuple(goals[:movers].T), shape)] = True
     candidates = []  # per mover: its bottleneck cells (or all its path cells), as flat indices
     for m in range(movers):
         ds, dg = grid.distance_map(starts[m]), grid.distance_map(goals[m])
@@ -128,18 +127,18 @@ def make_way_world(
         candidates.append((np.flatnonzero(bottleneck.ravel()), np.flatnonzero(on_path.ravel())))
     for j in range(movers, num_agents):
         for m in rng.permutation(movers):
-            cells = next((c[~flat_taken[c]] for c in candidates[m] if (~flat_taken[c]).any()), None)
+            cells = next((c[~taken[c]] for c in candidates[m] if (~taken[c]).any()), None)
             if cells is not None:
                 cell = int(cells[rng.integers(cells.size)])
                 starts[j] = goals[j] = np.unravel_index(cell, shape)
-                flat_taken[cell] = True
+                taken[cell] = True
                 break
         else:  # no mover's path has a cell left: at home on a random free cell instead
-            free = np.flatnonzero(~flat_taken & ~world.obstacles.ravel())
+            free = np.flatnonzero(~taken & ~world.obstacles.ravel())
             cell = int(free[rng.integers(free.size)])
             starts[j] = goals[j] = np.unravel_index(cell, shape)
-            flat_taken[cell] = True
-    return World(world.obstacles, starts, goals, name=name)
+            taken[cell] = True
+    return world.with_agents(starts, goals)  # shares the padded grid built above
 
 
 def primal_world(rng: np.random.Generator, dim: int, num_agents: int, name: str = "") -> World:
