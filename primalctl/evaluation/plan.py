@@ -23,7 +23,8 @@ def plan_outputs(out: Path, save_paths: Path | None, animate: int, workers: int)
 
 
 def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred_step: int, device: str,
-               sample: bool, bf16: bool = False, heuristic: bool = False) -> tuple[PolicyFactory, BatchPolicy]:
+               sample: bool, bf16: bool = False, heuristic: bool = False,
+               temperature: float = 1.0) -> tuple[PolicyFactory, BatchPolicy]:
     """The policy's factory (for worker processes) and the policy built once here (fails fast)."""
     dims = sorted({cw.cell.dim for cw in cells})
     if len(dims) > 1:
@@ -34,6 +35,12 @@ def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred
         raise EvaluationError(f"--checkpoint is for --policy model, not {kind}")
     if kind != "model" and heuristic:
         raise EvaluationError(f"--heuristic is for --policy model, not {kind}")
+    if not temperature > 0:
+        raise EvaluationError(f"--temperature {temperature} must be above 0 (1: the policy's own probabilities)")
+    if temperature != 1.0 and not sample:
+        raise EvaluationError(f"--temperature {temperature:g} scales sampled actions; add --sample "
+                              "(greedy actions have no temperature)")
     factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dims[0],
-                             pred_step=pred_step, device=device, sample=sample, bf16=bf16, heuristic=heuristic)
+                             pred_step=pred_step, device=device, sample=sample, bf16=bf16, heuristic=heuristic,
+                             temperature=temperature)
     return factory, factory()

@@ -72,13 +72,14 @@ class TeamActor:
         return view, goal, valid
 
     @torch.no_grad()
-    def step(self, envs: list[MAPFEnv], state: State, *, sample: bool, valid_only: bool) -> Step:
-        """Observe and choose actions: sampled or greedy, among valid actions or over all of them."""
+    def step(self, envs: list[MAPFEnv], state: State, *, sample: bool, valid_only: bool,
+             temperature: float = 1.0) -> Step:
+        """Observe and choose actions: sampled (at ``temperature``) or greedy, among valid actions or over all."""
         view, goal, valid = self.observe(envs, state)
         v, g = to_tensors([view], [goal], self.device)
         with self._autocast():
             out = self.net(v, g, state)
         logits = out.logits.float()
         mask = torch.from_numpy(valid).to(self.device) if valid_only else torch.ones_like(logits, dtype=torch.bool)
-        actions = select_actions(logits, mask, greedy=not sample, generator=self.generator)
+        actions = select_actions(logits, mask, greedy=not sample, generator=self.generator, temperature=temperature)
         return Step(view, goal, valid, actions.cpu().numpy(), out)

@@ -3,7 +3,7 @@
 ``load_policy`` loads a ``train`` checkpoint, or the shipped model for the requested dimension and
 pred_step; ``ModelPolicy`` follows the evaluation's BatchPolicy protocol (reset(env), act(env, obs, info)).
 Greedy actions by default (over all actions: an invalid choice is the evaluation's to count and replace);
-``sample`` draws from the policy instead. PRIMALc runs its prediction phase before every step.
+``sample`` draws from the policy instead (at a ``temperature``). PRIMALc runs its prediction phase before every step.
 """
 
 from __future__ import annotations
@@ -26,16 +26,20 @@ from primalctl.shipped import shipped_model_path
 
 class ModelPolicy:
     def __init__(self, net: PrimalNet, cfg: TrainConfig, device: torch.device, sample: bool = False,
-                 source: str = "", seed: int = 0, bf16: bool = False) -> None:
+                 source: str = "", seed: int = 0, bf16: bool = False, temperature: float = 1.0) -> None:
+        if not temperature > 0:
+            raise ConfigError(f"temperature {temperature} must be above 0 (1: the policy's own probabilities)")
         self.net = net.to(device).eval()
         self.cfg = cfg
         self.spec: ObservationSpec = net.spec
         self.sample = sample
+        self.temperature = temperature
         self.source = source
         self.actor = TeamActor(self.net, cfg.pred_step, cfg.prediction, device, seed=seed, bf16=bf16)
         self.state = None
         extra = " + heuristic channels" if self.spec.heuristic else ""
-        self.name = ("PRIMALc" if cfg.pred_step else "PRIMAL") + extra + f" ({Path(source).name or 'model'})"
+        how = "" if not sample else ", sampled" if temperature == 1.0 else f", sampled at temperature {temperature:g}"
+        self.name = ("PRIMALc" if cfg.pred_step else "PRIMAL") + extra + f" ({Path(source).name or 'model'}{how})"
 
     def env_kwargs(self) -> dict:
         """Keywords for MAPFEnv that match what the network was trained on."""
@@ -51,16 +55,18 @@ class ModelPolicy:
 
     @torch.inference_mode()
     def act(self, env: MAPFEnv, obs: dict | None = None, info: dict | None = None) -> np.ndarray:
-        step = self.actor.step([env], self.state, sample=self.sample, valid_only=False)
+        step = self.actor.step([env], self.state, sample=self.sample, valid_only=False, temperature=self.temperature)
         self.state = step.out.state
         return step.actions
 
 
 def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto",
-                sample: bool = False, bf16: bool = False, heuristic: bool = False) -> ModelPolicy:
+                sample: bool = False, bf16: bool = False, heuristic: bool = False,
+                temperature: float = 1.0) -> ModelPolicy:
     """The policy of a checkpoint (checked against dim and pred_step), or the shipped model (``heuristic``:
     the one trained with heuristic channels); ``bf16`` runs the network under bfloat16 autocast (faster on
-    CPUs with bf16 support and on GPUs). With a checkpoint, ``heuristic`` insists that it observes them."""
+    CPUs with bf16 support and on GPUs). With a checkpoint, ``heuristic`` insists that it observes them.
+    ``temperature`` scales the logits of sampled actions (``sample``)."""
     if checkpoint is None:
         path = shipped_model_path(dim, pred_step, heuristic)
         if not path.is_file():
@@ -76,4 +82,5 @@ def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: st
     if heuristic and not net.spec.heuristic:
         raise CheckpointError(f"{path} was trained without heuristic channels (world.heuristic); "
                               "drop --heuristic, or give a checkpoint trained with them")
-    return ModelPolicy(net, cfg, pick_device(device), sample=sample, source=str(path), bf16=bf16)
+    return ModelPolicy(net, cfg, pick_device(device), sample=sample, source=str(path), bf16=bf16,
+                       temperature=temperature)

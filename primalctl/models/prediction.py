@@ -62,12 +62,13 @@ class MirrorObserver:
 
 
 def select_actions(logits: torch.Tensor, valid: torch.Tensor, greedy: bool,
-                   generator: torch.Generator | None) -> torch.Tensor:
-    """Greedy or Boltzmann choice among valid actions (stay is always valid)."""
+                   generator: torch.Generator | None, temperature: float = 1.0) -> torch.Tensor:
+    """Greedy or Boltzmann choice among valid actions (stay is always valid); a Boltzmann choice at
+    ``temperature`` draws from softmax(logits / temperature): below 1 closer to greedy, 1 the policy itself."""
     masked = logits.masked_fill(~valid, float("-inf"))
     if greedy:
         return masked.argmax(dim=1)
-    probs = torch.softmax(masked, dim=1)
+    probs = torch.softmax(masked if temperature == 1.0 else masked / temperature, dim=1)
     return torch.multinomial(probs, 1, generator=generator).squeeze(1)
 
 

@@ -134,6 +134,8 @@ def test_two_workers_give_the_same_results(tmp_path):
     (["--agents", 4, "--size", 6, "--baseline", "cbs"], "baseline 'cbs'"),
     (["--agents", 4, "--size", 6, "--workers", 0], "--workers 0"),
     (["--agents", 4, "--size", 6, "--collision-system", "first"], "--collision-system 'first' is not one of"),
+    (["--agents", 4, "--size", 6, "--temperature", 0.5], "--temperature 0.5 scales sampled actions; add --sample"),
+    (["--agents", 4, "--size", 6, "--sample", "--temperature", 0], "--temperature 0.0 must be above 0"),
 ])
 def test_bad_input_gives_one_line(tmp_path, args, fragment):
     one_line_error(run_eval(*args, "--out", tmp_path / "e"), fragment)
@@ -162,6 +164,17 @@ def test_shipped_models_run_by_default(tmp_path, dim, pred, extra):
     assert res.exit_code == 0, res.output
     cell = json.loads((tmp_path / "e" / "results.json").read_text())[0]
     assert ("heuristic channels" in cell["policy"]) == bool(extra), cell["policy"]
+
+
+def test_sampled_policy_says_so_in_its_name(tmp_path):
+    names = {}
+    for extra in ([], ["--sample"], ["--sample", "--temperature", "0.5"]):
+        out = tmp_path / str(len(extra))
+        res = runner.invoke(app, ["eval", "--agents", "3", "--size", "8", "--episodes", "2", *extra, "--out", str(out)])
+        assert res.exit_code == 0, res.output
+        names[len(extra)] = json.loads((out / "results.json").read_text())[0]["policy"]
+    assert names == {0: "PRIMAL (primal-2d-pred0.pt)", 1: "PRIMAL (primal-2d-pred0.pt, sampled)",
+                     3: "PRIMAL (primal-2d-pred0.pt, sampled at temperature 0.5)"}
 
 
 def test_heuristic_flag_names_its_shipped_file_and_refuses_checkpoints_without_the_channels(tmp_path):
@@ -193,10 +206,10 @@ class FakeModels:
     def __init__(self, fail=None):
         self.calls, self.fail = [], fail
 
-    def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic):
+    def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic, temperature):
         from primalctl.evaluation.policy import ShortestPathBaseline
 
-        self.calls.append((checkpoint, dim, pred_step, device, sample, bf16, heuristic))
+        self.calls.append((checkpoint, dim, pred_step, device, sample, bf16, heuristic, temperature))
         if self.fail:
             raise self.fail
         models = self
@@ -227,18 +240,18 @@ def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, mon
     ckpt = tmp_path / "checkpoint.pt"
     ckpt.write_bytes(b"weights")
     res = runner.invoke(app, ["eval", "--checkpoint", str(ckpt), "--pred-step", "2", "--device", "cpu", "--sample",
-                              "--bf16", "--size", "8", "--agents", "3", "--episodes", "1",
+                              "--temperature", "0.5", "--bf16", "--size", "8", "--agents", "3", "--episodes", "1",
                               "--out", str(tmp_path / "m")])
     ok(res)
-    assert fake.calls == [(ckpt, 2, 2, "cpu", True, True, False)]
+    assert fake.calls == [(ckpt, 2, 2, "cpu", True, True, False, 0.5)]
     assert fake.channels == 4 + 2
     assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model"
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--dim", "3",
                            "--out", str(tmp_path / "m3")]))
-    assert fake.calls[-1] == (None, 3, 0, "auto", False, False, False)
+    assert fake.calls[-1] == (None, 3, 0, "auto", False, False, False, 1.0)
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--heuristic",
                            "--out", str(tmp_path / "mh")]))
-    assert fake.calls[-1] == (None, 2, 0, "auto", False, False, True)
+    assert fake.calls[-1] == (None, 2, 0, "auto", False, False, True, 1.0)
 
 
 def test_unreadable_checkpoint_is_one_line_naming_it(tmp_path, monkeypatch):

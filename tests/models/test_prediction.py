@@ -135,3 +135,22 @@ def test_mirror_neighbour_goals_are_seen_from_the_predicted_cell():
     expected = MAPFEnv(world=there, view_size=3, pred_steps=1, neighbour_goals=True).reset()[0]["view"]
     np.testing.assert_array_equal(view[0, 2], expected[0, 2])
     assert view[0, 2][2, 0] == 1 and view[0, 2].sum() == 1  # B's goal (3, 0), clamped to offset (1, -1)
+
+
+def test_sampling_temperature_scales_the_logits():
+    from primalctl.models.prediction import select_actions
+
+    logits = torch.tensor([[1.0, 0.0, -1.0]]).repeat(20000, 1)
+    valid = torch.ones_like(logits, dtype=torch.bool)
+    valid[:, 2] = False  # never drawn, whatever the temperature
+    draws = {}
+    for t in (0.5, 1.0, 2.0):
+        drawn = select_actions(logits, valid, greedy=False, generator=torch.Generator().manual_seed(3), temperature=t)
+        assert not (drawn == 2).any()
+        draws[t] = (drawn == 0).float().mean().item()
+    for t, share in draws.items():  # P(0) = 1 / (1 + exp(-1 / t)): 0.881, 0.731, 0.622
+        assert abs(share - 1 / (1 + np.exp(-1 / t))) < 0.015, (t, share)
+    plain = select_actions(logits, valid, greedy=False, generator=torch.Generator().manual_seed(3))
+    again = select_actions(logits, valid, greedy=False, generator=torch.Generator().manual_seed(3), temperature=1.0)
+    assert torch.equal(plain, again)  # temperature 1 is the policy's own distribution, draw for draw
+    assert (select_actions(logits, valid, greedy=True, generator=None, temperature=0.1) == 0).all()
