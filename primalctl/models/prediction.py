@@ -68,7 +68,7 @@ def select_actions(logits: torch.Tensor, valid: torch.Tensor, greedy: bool,
     masked = logits.masked_fill(~valid, float("-inf"))
     if greedy:
         return masked.argmax(dim=1)
-    probs = torch.softmax(masked if temperature == 1.0 else masked / temperature, dim=1)
+    probs = torch.softmax(masked / temperature, dim=1)  # x / 1.0 is x exactly: T = 1 draws as before
     return torch.multinomial(probs, 1, generator=generator).squeeze(1)
 
 
