@@ -122,16 +122,20 @@ class MAPFEnv(gym.Env):
         self.steps += 1
         collided = result.collided.astype(bool)
         on_goal = self.occ.cells == self.goal_cells
+        moved = result.moved.astype(bool)
         rewards = np.where(
-            collided, rw.collision,
-            np.where(result.moved.astype(bool), rw.move, np.where(on_goal, rw.stay_on_goal, rw.stay_off_goal)),
+            collided, rw.collision, np.where(moved, rw.move, np.where(on_goal, rw.stay_on_goal, rw.stay_off_goal)),
         ).astype(np.float32)
+        blocking = self._blocking() if cfg.blocking or rw.blocking else None
+        if rw.blocking:
+            rewards += np.float32(rw.blocking) * (blocking & on_goal & ~moved & ~collided)
         terminated = bool(on_goal.all())
         if terminated:
             rewards += np.float32(rw.finish)
         truncated = not terminated and self.steps >= cfg.max_steps
         self._observe()
-        return self._obs(), float(rewards.sum()), terminated, truncated, self._info(rewards, collided, on_goal)
+        return (self._obs(), float(rewards.sum()), terminated, truncated,
+                self._info(rewards, collided, on_goal, blocking))
 
     def render(self):
         if self.world is None or self.render_mode is None:
@@ -157,13 +161,17 @@ class MAPFEnv(gym.Env):
             view, goal = view.copy(), goal.copy()
         return {"view": view, "goal": goal}
 
-    def _info(self, rewards: np.ndarray, collided: np.ndarray, on_goal: np.ndarray) -> dict:
+    def _blocking(self) -> np.ndarray:
+        """(N,) bool: the agent is on its goal and blocks another agent in its view (docs/training.md)."""
+        return self.observer.blocking(self.occ, self.goal_cells, self.config.blocking_threshold).astype(bool)
+
+    def _info(self, rewards: np.ndarray, collided: np.ndarray, on_goal: np.ndarray,
+              blocking: np.ndarray | None = None) -> dict:
         valid = self.observer.valid.astype(bool)
         info = {"rewards": rewards, "collisions": collided, "on_goal": on_goal, "valid_actions": valid,
                 "steps": self.steps}
         if self.config.blocking:
-            info["blocking"] = self.observer.blocking(self.occ, self.goal_cells,
-                                                       self.config.blocking_threshold).astype(bool)
+            info["blocking"] = blocking if blocking is not None else self._blocking()
         return info
 
     @property

@@ -15,6 +15,11 @@ class RewardConfig:
     stay_on_goal: float = 0.0
     collision: float = -2.0
     finish: float = 20.0
+    # added to stay_on_goal for an agent that stays on its goal while it blocks another agent in its view (the
+    # ``blocking`` label: that agent's shortest path is cut or more than blocking_threshold longer with it
+    # there). Not in the paper's Table 1 (0, off); PRIMAL's code charges -1 per agent so blocked, which is what
+    # teaches its agents at home to make way. Here it is charged once, however many agents are blocked
+    blocking: float = 0.0
 
 
 @dataclass(frozen=True)

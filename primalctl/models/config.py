@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
+from primalctl.core.env_config import RewardConfig
 from primalctl.core.generators import PRIMAL_DENSITY_TRIANGLE, PRIMAL_SIDES, check_density, world_problems
 from primalctl.errors import ConfigError
 
@@ -166,6 +167,9 @@ class TrainConfig:
     model: ModelConfig = field(default_factory=ModelConfig)
     world: WorldConfig = field(default_factory=WorldConfig)
     loss: LossWeights = field(default_factory=LossWeights)
+    # the RL episodes' rewards (paper Table 1; ``blocking`` adds PRIMAL's code's penalty for staying home in
+    # another agent's way, off by default)
+    rewards: RewardConfig = field(default_factory=RewardConfig)
     workers: int = 4  # environments stepped together per process
     rollout: int = 128  # update every `rollout` steps or at episode end
     gamma: float = 0.95

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
+from primalctl.config import to_dict
 from primalctl.core.env import MAPFEnv
 from primalctl.expert import solve_world
 from primalctl.models.actor import State, TeamActor
@@ -132,7 +133,7 @@ class Collector:
         w = self.cfg.world
         return MAPFEnv(world=world, view_size=w.view_size, max_steps=w.max_steps, pred_steps=self.cfg.pred_step,
                        heuristic=w.heuristic, neighbour_goals=w.neighbour_goals,
-                       training=back_rule, blocking=True, copy_obs=False)
+                       training=back_rule, blocking=True, rewards=to_dict(self.cfg.rewards), copy_obs=False)
 
     def _start(self, slot: Slot, imitation: bool = False) -> None:
         dagger = imitation and self.cfg.il_mode == "dagger"

@@ -202,6 +202,25 @@ def test_blocking_label_only_when_asked():
     assert info["blocking"].tolist() == [True, False]
 
 
+def test_blocking_penalty_for_staying_home_in_the_way():
+    # A on its goal cuts B off from b: staying there costs rewards.blocking (off by default, as in Table 1)
+    drawing = "B.A.b\n##.##"
+    env = MAPFEnv(world=world_from_ascii(drawing))
+    env.reset()
+    np.testing.assert_allclose(env.step([STAY, RIGHT])[4]["rewards"], [0.0, -0.3])
+    env = MAPFEnv(world=world_from_ascii(drawing), rewards={"blocking": -1.0})
+    env.reset()
+    _, total, _, _, info = env.step([STAY, RIGHT])
+    assert "blocking" not in info  # the penalty needs no labels in info
+    np.testing.assert_allclose(info["rewards"], [-1.0, -0.3])
+    assert total == pytest.approx(-1.3)
+    # stepping aside (off its goal) costs a move, not the penalty; once B is past, staying home is free again
+    np.testing.assert_allclose(env.step([DOWN, STAY])[4]["rewards"], [-0.3, -0.5])
+    np.testing.assert_allclose(env.step([STAY, RIGHT])[4]["rewards"], [-0.5, -0.3])
+    np.testing.assert_allclose(env.step([UP, RIGHT])[4]["rewards"], [-0.3, -0.3])
+    np.testing.assert_allclose(env.step([STAY, RIGHT])[4]["rewards"], [20.0, 19.7])
+
+
 def test_blocking_needs_a_detour_longer_than_the_threshold():
     drawing = """
     B.A.b

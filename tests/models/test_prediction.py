@@ -154,3 +154,19 @@ def test_sampling_temperature_scales_the_logits():
     again = select_actions(logits, valid, greedy=False, generator=torch.Generator().manual_seed(3), temperature=1.0)
     assert torch.equal(plain, again)  # temperature 1 is the policy's own distribution, draw for draw
     assert (select_actions(logits, valid, greedy=True, generator=None, temperature=0.1) == 0).all()
+
+
+def test_training_rewards_reach_the_rl_environments():
+    from primalctl.config import load_config
+    from primalctl.models.config import TrainConfig
+    from primalctl.models.rollout import Collector
+    from primalctl.models.worlds import WorldSource
+
+    cfg = load_config(TrainConfig, {"workers": 1, "rewards": {"blocking": -1.0, "collision": -3.0}, "world": {
+        "distribution": "uniform", "size": 6, "density": 0.0, "agents": 2, "view_size": 5}})
+    env = MAPFEnv(world=world_from_ascii("A.a"), view_size=5)
+    collector = Collector(cfg, TeamActor(forced_net(env, RIGHT), pred_step=0), WorldSource(cfg),
+                          np.random.default_rng(0))
+    made = collector._env_for(world_from_ascii("A.a\nB.b"))
+    assert made.config.rewards.blocking == -1.0 and made.config.rewards.collision == -3.0
+    assert made.config.rewards.move == -0.3  # the rest stay Table 1's
