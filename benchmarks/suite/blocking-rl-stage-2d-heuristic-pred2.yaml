@@ -31,6 +31,8 @@ expert_inflation: 1.0
 expert_time_limit: 0.1
 expert_fallback_inflation: 2.0
 ema_decay: 0.995
+# every 5-minute checkpoint kept in RUN/checkpoints/ (session 14 copied them out by hand; training does not depend on it)
+keep_checkpoints: true
 rewards: {blocking: -0.5}
 world: {distribution: uniform, size: 10, density: 0.1, agents: 6, on_goal: 0.34, max_steps: 64, heuristic: true,
         neighbour_goals: true}

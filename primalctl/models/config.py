@@ -225,6 +225,10 @@ class TrainConfig:
     expert_fallback_inflation: float = 0.0
     seed: int = 0
     checkpoint_minutes: float = 5.0
+    # also keep every checkpoint written (each periodic one and the last) as RUN/checkpoints/update-NNNNNN.pt,
+    # so that weights from before a late collapse of the training survive it (hard links where the file system
+    # has them: a kept file costs no space until checkpoint.pt is next replaced)
+    keep_checkpoints: bool = False
     data: str | None = None
     # a checkpoint whose weights start this run (fine-tuning, e.g. on your own maps): same dim, pred_step,
     # view and network sizes; the optimizer, counters and learning-rate schedule start afresh

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import shutil
 import signal
 import threading
 import time
@@ -192,9 +193,12 @@ class Trainer:
             return
         rng = {"numpy": self.rng.bit_generator.state, "torch": torch.get_rng_state(),
                "actor": self.actor.generator.get_state()}
-        save_checkpoint(self.run_dir / "checkpoint.pt", net=self.net, optimizer=self.optimizer, cfg=self.cfg,
+        path = self.run_dir / "checkpoint.pt"
+        save_checkpoint(path, net=self.net, optimizer=self.optimizer, cfg=self.cfg,
                         counters=self.state.counters, rng=rng,
                         ema=None if self.ema is None else (self.ema.module.state_dict(), int(self.ema.n_averaged)))
+        if self.cfg.keep_checkpoints:
+            keep_copy(path, self.run_dir / "checkpoints" / f"update-{self.state.counters['updates']:06d}.pt")
 
     def lr(self) -> float:
         episodes = self.cfg.lr_episode_offset + self.state.counters["episodes"]
@@ -321,6 +325,19 @@ class Trainer:
             if self.is_main:
                 plot_curves(self.run_dir)
         return self.state
+
+
+def keep_copy(path: Path, kept: Path) -> None:
+    """``kept`` holds what ``path`` holds now: a hard link (save_checkpoint replaces checkpoint.pt by a new file,
+    so the link keeps the old content), or a copy where links are not supported."""
+    kept.parent.mkdir(exist_ok=True)
+    tmp = kept.with_name(f".{kept.name}.{os.getpid()}.tmp")
+    tmp.unlink(missing_ok=True)
+    try:
+        os.link(path, tmp)
+    except OSError:
+        shutil.copyfile(path, tmp)
+    os.replace(tmp, kept)
 
 
 class _StopSignals:

@@ -597,3 +597,21 @@ def test_critic_warmup_covers_this_runs_first_updates_and_is_not_repeated_on_res
     assert again.net.value_detached is False
     with pytest.raises(ConfigError, match="critic_warmup_lr: only used with critic_warmup"):
         tiny(critic_warmup_lr=0.01)
+
+
+def test_keep_checkpoints_keeps_each_one_written(tmp_path):
+    run = tmp_path / "run"
+    tr = Trainer(tiny(keep_checkpoints=True, checkpoint_minutes=0.0), run, device="cpu")
+    tr.train(Budget(steps=150))  # 48 agent-steps per update
+    kept = sorted((run / "checkpoints").glob("update-*.pt"))
+    updates = tr.state.counters["updates"]
+    assert updates >= 3
+    # one after every update (checkpoint_minutes 0), the last one saved twice under the same name
+    assert [p.name for p in kept] == [f"update-{n:06d}.pt" for n in range(1, updates + 1)]
+    first, last = read_checkpoint(kept[0]), read_checkpoint(kept[-1])
+    assert first["counters"]["updates"] == 1 and last["counters"]["updates"] == updates
+    assert not torch.equal(first["model"]["policy.weight"], last["model"]["policy.weight"])
+    assert load_policy(kept[0], dim=2, pred_step=0, device="cpu").name.startswith("PRIMAL (update-000001.pt")
+    assert not list((run / "checkpoints").glob(".*"))  # no temporary files left behind
+    Trainer(tiny(), tmp_path / "plain", device="cpu").train(Budget(steps=10))
+    assert not (tmp_path / "plain" / "checkpoints").exists()  # off by default
