@@ -86,6 +86,9 @@ def eval_cmd(
     sample: Annotated[bool, typer.Option(help="Sample actions instead of greedy ones.")] = False,
     temperature: Annotated[float, typer.Option(
         help="With --sample: draw from softmax(logits / T); below 1 is closer to greedy.")] = 1.0,
+    hold_goal: Annotated[int, typer.Option(
+        help="Keep an agent on its goal unless an agent not yet on its goal is within this many cells (not in "
+             "PRIMAL; 0: off; docs/evaluation.md).")] = 0,
     bf16: Annotated[bool, typer.Option(help="Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs).")]
     = False,
     workers: Annotated[int, typer.Option(help="Episodes in parallel processes.")] = 1,
@@ -112,7 +115,8 @@ def eval_cmd(
     cells, note = build_cells(WorldRequest(dim, size, density, agents, episodes, seed, max_steps, data, map_file,
                                            scen, suite, suite_max_size, suite_max_agents))
     plan_outputs(out, save_paths, animate, workers)
-    factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample, bf16, heuristic, temperature)
+    factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample, bf16, heuristic, temperature,
+                                hold_goal)
     if note:
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None

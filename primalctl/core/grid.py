@@ -28,6 +28,28 @@ def action_deltas(dim: int) -> np.ndarray:
     return deltas
 
 
+def manhattan_offsets(dim: int, radius: int) -> np.ndarray:
+    """(K, dim) int64 offsets with 1 <= |offset|_1 <= radius (the cell itself left out)."""
+    axes = np.meshgrid(*[np.arange(-radius, radius + 1)] * dim, indexing="ij")
+    offsets = np.stack([a.ravel() for a in axes], axis=1).astype(np.int64)
+    norm = np.abs(offsets).sum(axis=1)
+    return offsets[(norm >= 1) & (norm <= radius)]
+
+
+def near_any(shape: tuple[int, ...], positions: np.ndarray, sources: np.ndarray, radius: int) -> np.ndarray:
+    """(N,) bool: whether some agent flagged in ``sources`` (N,) stands within ``radius`` moves (Manhattan
+    distance, through obstacles) of each agent, itself left out. One grid lookup per offset: O(N r^D)."""
+    positions = np.asarray(positions, dtype=np.int64)
+    near = np.zeros(len(positions), dtype=bool)
+    if radius < 1 or not sources.any():
+        return near
+    marks = np.zeros(tuple(s + 2 * radius for s in shape), dtype=bool)
+    marks[tuple((positions[sources] + radius).T)] = True
+    for offset in manhattan_offsets(len(shape), radius):
+        near |= marks[tuple((positions + radius + offset).T)]
+    return near
+
+
 @dataclass(frozen=True)
 class PaddedGrid:
     """An obstacle grid padded for the native kernels, with position <-> cell conversions."""

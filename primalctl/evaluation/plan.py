@@ -24,7 +24,7 @@ def plan_outputs(out: Path, save_paths: Path | None, animate: int, workers: int)
 
 def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred_step: int, device: str,
                sample: bool, bf16: bool = False, heuristic: bool = False,
-               temperature: float = 1.0) -> tuple[PolicyFactory, BatchPolicy]:
+               temperature: float = 1.0, hold_goal: int = 0) -> tuple[PolicyFactory, BatchPolicy]:
     """The policy's factory (for worker processes) and the policy built once here (fails fast)."""
     dims = sorted({cw.cell.dim for cw in cells})
     if len(dims) > 1:
@@ -40,7 +40,11 @@ def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred
     if temperature != 1.0 and not sample:
         raise EvaluationError(f"--temperature {temperature:g} scales sampled actions; add --sample "
                               "(greedy actions have no temperature)")
+    if hold_goal < 0:
+        raise EvaluationError(f"--hold-goal {hold_goal} must be 0 (off) or a radius in cells, e.g. 3")
+    if kind != "model" and hold_goal:
+        raise EvaluationError(f"--hold-goal is for --policy model, not {kind}")
     factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dims[0],
                              pred_step=pred_step, device=device, sample=sample, bf16=bf16, heuristic=heuristic,
-                             temperature=temperature)
+                             temperature=temperature, hold_goal=hold_goal)
     return factory, factory()

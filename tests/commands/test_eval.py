@@ -136,6 +136,8 @@ def test_two_workers_give_the_same_results(tmp_path):
     (["--agents", 4, "--size", 6, "--collision-system", "first"], "--collision-system 'first' is not one of"),
     (["--agents", 4, "--size", 6, "--temperature", 0.5], "--temperature 0.5 scales sampled actions; add --sample"),
     (["--agents", 4, "--size", 6, "--sample", "--temperature", 0], "--temperature 0.0 must be above 0"),
+    (["--agents", 4, "--size", 6, "--hold-goal", -1], "--hold-goal -1 must be 0 (off) or a radius"),
+    (["--agents", 4, "--size", 6, "--policy", "shortest-path", "--hold-goal", 2], "--hold-goal is for --policy model"),
 ])
 def test_bad_input_gives_one_line(tmp_path, args, fragment):
     one_line_error(run_eval(*args, "--out", tmp_path / "e"), fragment)
