@@ -126,7 +126,7 @@ class MAPFEnv(gym.Env):
         rewards = np.where(
             collided, rw.collision, np.where(moved, rw.move, np.where(on_goal, rw.stay_on_goal, rw.stay_off_goal)),
         ).astype(np.float32)
-        blocking = self._blocking() if cfg.blocking or rw.blocking else None
+        blocking = self.blocking_labels() if cfg.blocking or rw.blocking else None
         if rw.blocking:
             rewards += np.float32(rw.blocking) * (blocking & on_goal & ~moved & ~collided)
         terminated = bool(on_goal.all())
@@ -161,7 +161,7 @@ class MAPFEnv(gym.Env):
             view, goal = view.copy(), goal.copy()
         return {"view": view, "goal": goal}
 
-    def _blocking(self) -> np.ndarray:
+    def blocking_labels(self) -> np.ndarray:
         """(N,) bool: the agent is on its goal and blocks another agent in its view (docs/training.md)."""
         return self.observer.blocking(self.occ, self.goal_cells, self.config.blocking_threshold).astype(bool)
 
@@ -171,7 +171,7 @@ class MAPFEnv(gym.Env):
         info = {"rewards": rewards, "collisions": collided, "on_goal": on_goal, "valid_actions": valid,
                 "steps": self.steps}
         if self.config.blocking:
-            info["blocking"] = blocking if blocking is not None else self._blocking()
+            info["blocking"] = blocking if blocking is not None else self.blocking_labels()
         return info
 
     @property
