@@ -208,10 +208,10 @@ class FakeModels:
     def __init__(self, fail=None):
         self.calls, self.fail = [], fail
 
-    def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic, temperature):
+    def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic, temperature, hold_goal):
         from primalctl.evaluation.policy import ShortestPathBaseline
 
-        self.calls.append((checkpoint, dim, pred_step, device, sample, bf16, heuristic, temperature))
+        self.calls.append((checkpoint, dim, pred_step, device, sample, bf16, heuristic, temperature, hold_goal))
         if self.fail:
             raise self.fail
         models = self
@@ -242,18 +242,18 @@ def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, mon
     ckpt = tmp_path / "checkpoint.pt"
     ckpt.write_bytes(b"weights")
     res = runner.invoke(app, ["eval", "--checkpoint", str(ckpt), "--pred-step", "2", "--device", "cpu", "--sample",
-                              "--temperature", "0.5", "--bf16", "--size", "8", "--agents", "3", "--episodes", "1",
-                              "--out", str(tmp_path / "m")])
+                              "--temperature", "0.5", "--bf16", "--hold-goal", "3", "--size", "8", "--agents", "3",
+                              "--episodes", "1", "--out", str(tmp_path / "m")])
     ok(res)
-    assert fake.calls == [(ckpt, 2, 2, "cpu", True, True, False, 0.5)]
+    assert fake.calls == [(ckpt, 2, 2, "cpu", True, True, False, 0.5, 3)]
     assert fake.channels == 4 + 2
     assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model"
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--dim", "3",
                            "--out", str(tmp_path / "m3")]))
-    assert fake.calls[-1] == (None, 3, 0, "auto", False, False, False, 1.0)
+    assert fake.calls[-1] == (None, 3, 0, "auto", False, False, False, 1.0, 0)
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--heuristic",
                            "--out", str(tmp_path / "mh")]))
-    assert fake.calls[-1] == (None, 2, 0, "auto", False, False, True, 1.0)
+    assert fake.calls[-1] == (None, 2, 0, "auto", False, False, True, 1.0, 0)
 
 
 def test_unreadable_checkpoint_is_one_line_naming_it(tmp_path, monkeypatch):
