@@ -109,7 +109,7 @@ class MAPFEnv(gym.Env):
             world = self._new_world()
         self._load(world)
         self._observe()
-        on_goal = self.occ.cells == self.goal_cells
+        on_goal = self.on_goal
         n = self.config.num_agents
         return self._obs(), self._info(np.zeros(n, np.float32), np.zeros(n, bool), on_goal)
 
@@ -121,7 +121,7 @@ class MAPFEnv(gym.Env):
         result = self.occ.apply_actions(np.asarray(action, dtype=np.int64).reshape(-1))
         self.steps += 1
         collided = result.collided.astype(bool)
-        on_goal = self.occ.cells == self.goal_cells
+        on_goal = self.on_goal
         moved = result.moved.astype(bool)
         rewards = np.where(
             collided, rw.collision, np.where(moved, rw.move, np.where(on_goal, rw.stay_on_goal, rw.stay_off_goal)),
@@ -178,6 +178,11 @@ class MAPFEnv(gym.Env):
     def positions(self) -> np.ndarray:
         """(N, D) current positions (array indices)."""
         return self.occ.positions()
+
+    @property
+    def on_goal(self) -> np.ndarray:
+        """(N,) bool: each agent stands on its own goal now."""
+        return self.occ.cells == self.goal_cells
 
     def set_predictions(self, future_positions: np.ndarray) -> dict:
         """Write predicted positions (N, K, D), K = pred_steps, into prediction channels 4..4+K-1.

@@ -73,7 +73,7 @@ class ModelPolicy:
 
     def held(self, env: MAPFEnv) -> np.ndarray:
         """(N,) bool: agents on their goals with no agent that is not on its goal within ``hold_goal`` cells."""
-        on_goal = env.occ.cells == env.goal_cells
+        on_goal = env.on_goal
         return on_goal & ~near_any(env.world.obstacles.shape, env.positions, ~on_goal, self.hold_goal)
 
 
