@@ -8,11 +8,9 @@ from primalctl.core.ascii import world_from_ascii
 from primalctl.core.env import MAPFEnv
 from primalctl.core.grid import manhattan_offsets, near_any
 from primalctl.errors import ConfigError
-from primalctl.models.config import ModelConfig, TrainConfig
-from primalctl.models.network import build_network
+from primalctl.models.config import TrainConfig
 from primalctl.models.policy import ModelPolicy
-
-RIGHT = 3
+from tests.models.nets import RIGHT, forced_net
 
 
 def test_manhattan_offsets_are_the_ball_without_its_centre():
@@ -34,16 +32,6 @@ def test_near_any_counts_others_within_the_radius_only():
                                   [True, False])
 
 
-def right_mover(env):
-    """A model policy whose network always picks RIGHT (greedy)."""
-    net = build_network(env.spec_obs, ModelConfig("small"))
-    with torch.no_grad():
-        net.policy.weight.zero_()
-        net.policy.bias.fill_(-10.0)
-        net.policy.bias[RIGHT] = 10.0
-    return net
-
-
 @pytest.mark.parametrize("hold, b_far, expect", [
     (0, False, RIGHT),   # off: the network decides
     (3, False, 0),       # A is home and B (travelling) is 5 cells away: A stays
@@ -53,7 +41,7 @@ def test_agent_on_its_goal_holds_unless_a_traveller_is_near(hold, b_far, expect)
     world = world_from_ascii("A.B...b." if b_far else "A.....Bb")
     env = MAPFEnv(world=world, view_size=5, copy_obs=False)
     obs, info = env.reset()
-    policy = ModelPolicy(right_mover(env), TrainConfig(), torch.device("cpu"), hold_goal=hold)
+    policy = ModelPolicy(forced_net(env, RIGHT), TrainConfig(), torch.device("cpu"), hold_goal=hold)
     policy.reset(env)
     actions = policy.act(env, obs, info)
     assert actions[0] == expect
@@ -65,4 +53,4 @@ def test_negative_radius_is_refused():
     world = world_from_ascii("A.")
     env = MAPFEnv(world=world, view_size=5, copy_obs=False)
     with pytest.raises(ConfigError, match="hold_goal -1"):
-        ModelPolicy(right_mover(env), TrainConfig(), torch.device("cpu"), hold_goal=-1)
+        ModelPolicy(forced_net(env, RIGHT), TrainConfig(), torch.device("cpu"), hold_goal=-1)

@@ -6,20 +6,7 @@ import torch
 from primalctl.core.ascii import world_from_ascii
 from primalctl.core.env import MAPFEnv
 from primalctl.models.actor import TeamActor
-from primalctl.models.config import ModelConfig
-from primalctl.models.network import build_network
-
-RIGHT = 3
-
-
-def forced_net(env, action):
-    """A network that always prefers ``action`` (zero weights, a large bias on it)."""
-    net = build_network(env.spec_obs, ModelConfig("small"))
-    with torch.no_grad():
-        net.policy.weight.zero_()
-        net.policy.bias.fill_(-10.0)
-        net.policy.bias[action] = 10.0
-    return net
+from tests.models.nets import RIGHT, forced_net
 
 
 def test_prediction_maps_hold_the_neighbours_predicted_cells_in_view_only():
