@@ -89,6 +89,9 @@ def eval_cmd(
     hold_goal: Annotated[int, typer.Option(
         help="Keep an agent on its goal unless an agent not yet on its goal is within this many cells (not in "
              "PRIMAL; 0: off; docs/evaluation.md).")] = 0,
+    give_way: Annotated[int, typer.Option(
+        help="Make an agent on its goal step off when a neighbour stuck for this many steps (no closer to its "
+             "goal) would be closer in its cell (not in PRIMAL; 0: off; docs/evaluation.md).")] = 0,
     bf16: Annotated[bool, typer.Option(help="Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs).")]
     = False,
     workers: Annotated[int, typer.Option(help="Episodes in parallel processes.")] = 1,
@@ -116,7 +119,7 @@ def eval_cmd(
                                            scen, suite, suite_max_size, suite_max_agents))
     plan_outputs(out, save_paths, animate, workers)
     factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample, bf16, heuristic, temperature,
-                                hold_goal)
+                                hold_goal, give_way)
     if note:
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None

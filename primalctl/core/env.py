@@ -91,10 +91,9 @@ class MAPFEnv(gym.Env):
         self.goal_owner = self.grid.new_cell_map()
         self.goal_owner.ravel()[self.goal_cells] = np.arange(1, world.num_agents + 1, dtype=np.int32)
         self.prev_cells = self.occ.cells.copy()
-        self.goal_dist = None  # (N, volume) shortest distances to each agent's goal, for the heuristic channels
+        self._goal_dist = None  # goal_distances(): computed once per world, up front for the heuristic channels
         if self.config.heuristic:
-            self.goal_dist = np.empty((world.num_agents, self.grid.volume), dtype=np.int32)
-            _native.goal_distances(self.grid.blocked, self.grid.pad, self.goal_cells, self.goal_dist)
+            self.goal_distances()
         self.steps = 0
 
     # -- gymnasium API ---------------------------------------------------------------------------------
@@ -152,8 +151,8 @@ class MAPFEnv(gym.Env):
         if self.config.pred_steps:  # until predictions are given, the maps show agents standing still
             still = np.repeat(self.occ.cells[:, None], self.config.pred_steps, axis=1)
             self.observer.mark(self.occ, still, 4)
-        if self.goal_dist is not None:
-            self.observer.heuristic(self.occ, self.occ.cells, self.goal_dist)
+        if self.config.heuristic:
+            self.observer.heuristic(self.occ, self.occ.cells, self.goal_distances())
 
     def _obs(self) -> dict:
         view, goal = self.observer.view, self.observer.goal
@@ -178,6 +177,14 @@ class MAPFEnv(gym.Env):
     def positions(self) -> np.ndarray:
         """(N, D) current positions (array indices)."""
         return self.occ.positions()
+
+    def goal_distances(self) -> np.ndarray:
+        """(N, volume) int32: shortest distance from every padded cell to each agent's goal, through free cells
+        (the heuristic channels' field; computed on first use and kept for the world)."""
+        if self._goal_dist is None:
+            self._goal_dist = np.empty((self.world.num_agents, self.grid.volume), dtype=np.int32)
+            _native.goal_distances(self.grid.blocked, self.grid.pad, self.goal_cells, self._goal_dist)
+        return self._goal_dist
 
     @property
     def on_goal(self) -> np.ndarray:

@@ -24,7 +24,8 @@ def plan_outputs(out: Path, save_paths: Path | None, animate: int, workers: int)
 
 def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred_step: int, device: str,
                sample: bool, bf16: bool = False, heuristic: bool = False,
-               temperature: float = 1.0, hold_goal: int = 0) -> tuple[PolicyFactory, BatchPolicy]:
+               temperature: float = 1.0, hold_goal: int = 0,
+               give_way: int = 0) -> tuple[PolicyFactory, BatchPolicy]:
     """The policy's factory (for worker processes) and the policy built once here (fails fast)."""
     dims = sorted({cw.cell.dim for cw in cells})
     if len(dims) > 1:
@@ -42,9 +43,12 @@ def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred
                               "(greedy actions have no temperature)")
     if hold_goal < 0:
         raise EvaluationError(f"--hold-goal {hold_goal} must be 0 (off) or a radius in cells, e.g. 3")
-    if kind != "model" and hold_goal:
-        raise EvaluationError(f"--hold-goal is for --policy model, not {kind}")
+    if give_way < 0:
+        raise EvaluationError(f"--give-way {give_way} must be 0 (off) or a number of steps, e.g. 5")
+    for flag, value in (("--hold-goal", hold_goal), ("--give-way", give_way)):
+        if kind != "model" and value:
+            raise EvaluationError(f"{flag} is for --policy model, not {kind}")
     factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dims[0],
                              pred_step=pred_step, device=device, sample=sample, bf16=bf16, heuristic=heuristic,
-                             temperature=temperature, hold_goal=hold_goal)
+                             temperature=temperature, hold_goal=hold_goal, give_way=give_way)
     return factory, factory()

@@ -5,7 +5,8 @@ pred_step; ``ModelPolicy`` follows the evaluation's BatchPolicy protocol (reset(
 Greedy actions by default (over all actions: an invalid choice is the evaluation's to count and replace);
 ``sample`` draws from the policy instead (at a ``temperature``). PRIMALc runs its prediction phase before every step.
 ``hold_goal`` R (not in PRIMAL; 0: off) keeps an agent that is on its goal there unless an agent not yet on
-its goal stands within R cells of it (docs/evaluation.md).
+its goal stands within R cells of it; ``give_way`` K (not in PRIMAL; 0: off) makes an agent on its goal step off
+when a neighbour that has not come closer to its own goal for K steps would be closer there (docs/evaluation.md).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from primalctl.models.actor import TeamActor
 from primalctl.models.checkpoint import CheckpointError, network_from, read_checkpoint
 from primalctl.models.config import TrainConfig
 from primalctl.models.network import PrimalNet
+from primalctl.models.prediction import action_offsets, select_actions
 from primalctl.models.trainer import pick_device
 from primalctl.shipped import shipped_model_path
 
@@ -30,23 +32,28 @@ from primalctl.shipped import shipped_model_path
 class ModelPolicy:
     def __init__(self, net: PrimalNet, cfg: TrainConfig, device: torch.device, sample: bool = False,
                  source: str = "", seed: int = 0, bf16: bool = False, temperature: float = 1.0,
-                 hold_goal: int = 0) -> None:
+                 hold_goal: int = 0, give_way: int = 0) -> None:
         if not temperature > 0:
             raise ConfigError(f"temperature {temperature} must be above 0 (1: the policy's own probabilities)")
         if hold_goal < 0:
             raise ConfigError(f"hold_goal {hold_goal} must be 0 (off) or a radius in cells")
+        if give_way < 0:
+            raise ConfigError(f"give_way {give_way} must be 0 (off) or a number of steps")
         self.net = net.to(device).eval()
         self.cfg = cfg
         self.spec: ObservationSpec = net.spec
         self.sample = sample
         self.temperature = temperature
         self.hold_goal = hold_goal
+        self.give_way = give_way
+        self._best = self._since = None  # per agent: its closest distance to its goal yet, and steps since then
         self.source = source
         self.actor = TeamActor(self.net, cfg.pred_step, cfg.prediction, device, seed=seed, bf16=bf16)
         self.state = None
         extra = " + heuristic channels" if self.spec.heuristic else ""
         how = "" if not sample else ", sampled" if temperature == 1.0 else f", sampled at temperature {temperature:g}"
         hold = f", holding goals within {hold_goal}" if hold_goal else ""
+        hold += f", giving way to agents stuck {give_way} steps" if give_way else ""
         self.name = ("PRIMALc" if cfg.pred_step else "PRIMAL") + extra + f" ({Path(source).name or 'model'}{how}{hold})"
 
     def env_kwargs(self) -> dict:
@@ -60,15 +67,26 @@ class ModelPolicy:
                               "make the environment with policy.env_kwargs()")
         self.actor.forget(env)
         self.state = self.actor.initial_state(env.config.num_agents)
+        self._best = self._since = None
 
     @torch.inference_mode()
     def act(self, env: MAPFEnv, obs: dict | None = None, info: dict | None = None) -> np.ndarray:
         step = self.actor.step([env], self.state, sample=self.sample, valid_only=False, temperature=self.temperature)
         self.state = step.out.state
         actions = step.actions
+        if not (self.hold_goal or self.give_way):
+            return actions
+        actions = actions.copy()
         if self.hold_goal:
-            actions = actions.copy()
             actions[self.held(env)] = 0
+        if self.give_way:
+            movers = np.flatnonzero(self.giving_way(env) & step.valid[:, 1:].any(axis=1))
+            if movers.size:
+                logits = step.out.logits.float()[torch.from_numpy(movers).to(step.out.logits.device)]
+                moves = torch.from_numpy(step.valid[movers]).to(logits.device)
+                moves[:, 0] = False  # anything but staying
+                actions[movers] = select_actions(logits, moves, greedy=not self.sample, generator=self.actor.generator,
+                                                 temperature=self.temperature).cpu().numpy()
         return actions
 
     def held(self, env: MAPFEnv) -> np.ndarray:
@@ -76,14 +94,34 @@ class ModelPolicy:
         on_goal = env.on_goal
         return on_goal & ~near_any(env.world.obstacles.shape, env.positions, ~on_goal, self.hold_goal)
 
+    def giving_way(self, env: MAPFEnv) -> np.ndarray:
+        """(N,) bool: agents on their goals beside an agent that is stuck (no new closest distance to its goal for
+        ``give_way`` steps) and that would be closer to its goal in their cell. Call once per step: it counts."""
+        cells = env.occ.cells
+        dist = env.goal_distances()
+        here = dist[np.arange(len(cells)), cells]
+        if self._best is None:
+            self._best, self._since = here.copy(), np.zeros(len(cells), dtype=np.int64)
+        closer = here < self._best
+        np.minimum(self._best, here, out=self._best)
+        self._since = np.where(closer | (here == 0), 0, self._since + 1)
+        stuck = np.flatnonzero(self._since >= self.give_way)
+        out = np.zeros(len(cells), dtype=bool)
+        if stuck.size:
+            beside = cells[stuck, None] + action_offsets(env)[None, 1:]  # (S, A - 1) neighbouring cells
+            occupant = env.occ.occ.ravel()[beside] - 1  # -1: nobody there
+            better = dist[stuck[:, None], beside] < here[stuck, None]
+            out[occupant[(occupant >= 0) & better]] = True
+        return out & env.on_goal
+
 
 def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto",
                 sample: bool = False, bf16: bool = False, heuristic: bool = False,
-                temperature: float = 1.0, hold_goal: int = 0) -> ModelPolicy:
+                temperature: float = 1.0, hold_goal: int = 0, give_way: int = 0) -> ModelPolicy:
     """The policy of a checkpoint (checked against dim and pred_step), or the shipped model (``heuristic``:
     the one trained with heuristic channels); ``bf16`` runs the network under bfloat16 autocast (faster on
     CPUs with bf16 support and on GPUs). With a checkpoint, ``heuristic`` insists that it observes them.
-    ``temperature`` scales the logits of sampled actions (``sample``); ``hold_goal``: see the module."""
+    ``temperature`` scales the logits of sampled actions (``sample``); ``hold_goal``, ``give_way``: see the module."""
     if checkpoint is None:
         path = shipped_model_path(dim, pred_step, heuristic)
         if not path.is_file():
@@ -100,4 +138,4 @@ def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: st
         raise CheckpointError(f"{path} was trained without heuristic channels (world.heuristic); "
                               "drop --heuristic, or give a checkpoint trained with them")
     return ModelPolicy(net, cfg, pick_device(device), sample=sample, source=str(path), bf16=bf16,
-                       temperature=temperature, hold_goal=hold_goal)
+                       temperature=temperature, hold_goal=hold_goal, give_way=give_way)

@@ -56,8 +56,8 @@ class MirrorObserver:
         spec = env.spec_obs
         if spec.pred_steps:  # neighbours standing still in every prediction channel
             obs.view[:, BASE_CHANNELS:spec.heuristic_channel] = obs.view[:, 1:2]
-        if env.goal_dist is not None:  # the heuristic channels seen from the mirror cells
-            obs.heuristic(occ, cells, env.goal_dist)
+        if env.config.heuristic:  # the heuristic channels seen from the mirror cells
+            obs.heuristic(occ, cells, env.goal_distances())
         return obs.view, obs.goal, obs.valid
 
 
