@@ -6,6 +6,7 @@
 # Usage: benchmarks/suite/cells.sh OUT "SIDES" "DENSITIES" "TEAMS" [extra eval options, e.g. --pred-step 2]
 # Then: python benchmarks/suite/table.py OUT/*/results.json
 set -euo pipefail
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}  # one thread per runner: two runners at two threads each crawl
 out=${1:?OUT folder}; sides=${2:?sides}; densities=${3:?densities}; teams=${4:?teams}; shift 4
 mkdir -p "$out"
 claimed=""

@@ -3,13 +3,17 @@
 Each worker builds its own policy once, from the picklable ``PolicyFactory``, on its first job ('spawn'
 context: no state is inherited, which is safe with threads and GPU libraries in the parent); a
 ``JobRunner`` keeps its workers from one batch of jobs (a cell) to the next. An error in a
-worker (a ``PrimalError`` such as an unreadable checkpoint) reaches the caller unchanged.
+worker (a ``PrimalError`` such as an unreadable checkpoint) reaches the caller unchanged. Each worker gets
+its share of the cores for the network's threads (``OMP_NUM_THREADS``, unless already set): torch's default
+of one thread per core in every worker oversubscribes them (two workers at two threads each on two cores ran
+about 3.7 times slower than one process alone, docs/results.md).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import multiprocessing
+import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
@@ -42,6 +46,16 @@ def _worker_job(factory: PolicyFactory, job: Job) -> EpisodeRecord:
     if not _WORKER_POLICY:
         _WORKER_POLICY.append(factory())
     return _run(_WORKER_POLICY[0], job)
+
+
+def _share_cores(threads: int) -> None:
+    """Worker initializer: ``threads`` threads for the network (before torch is imported), unless the user set it."""
+    os.environ.setdefault("OMP_NUM_THREADS", str(threads))
+
+
+def worker_threads(workers: int, cores: int | None = None) -> int:
+    """Threads per worker: the cores shared out, at least one."""
+    return max(1, (cores or os.cpu_count() or 1) // max(1, workers))
 
 
 def _portable(job: Job) -> Job:
@@ -77,7 +91,8 @@ class JobRunner:
                 self._policy = self.factory()
             return _serial(self._policy, jobs, progress)
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"))
+            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
+                                             initializer=_share_cores, initargs=(worker_threads(self.workers),))
         results: list[EpisodeRecord | None] = [None] * len(jobs)
         futures = {self._pool.submit(_worker_job, self.factory, _portable(job)): i for i, job in enumerate(jobs)}
         try:
