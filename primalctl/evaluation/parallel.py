@@ -5,8 +5,8 @@ context: no state is inherited, which is safe with threads and GPU libraries in 
 ``JobRunner`` keeps its workers from one batch of jobs (a cell) to the next. An error in a
 worker (a ``PrimalError`` such as an unreadable checkpoint) reaches the caller unchanged. Each worker gets
 its share of the cores for the network's threads (``OMP_NUM_THREADS``, unless already set): torch's default
-of one thread per core in every worker oversubscribes them (two workers at two threads each on two cores ran
-about 3.7 times slower than one process alone, docs/results.md).
+of one thread per core in every worker oversubscribes them (`--workers 2` on two cores: 341 s at two threads
+per worker against 52 s at one for the same 20 episodes, docs/results.md).
 """
 
 from __future__ import annotations
