@@ -9,6 +9,13 @@ For every agent that is not on its goal when a failed episode ends, it looks at 
 Waiting near an agent is a deadlock of give-way (who yields cannot be told from the observation without
 knowing whose goal is whose); oscillating alone is a navigation failure (a dead end or a detour that the
 greedy policy does not find), which more agents do not explain.
+
+Each failed episode also gets one kind, from the end state:
+- "jam": ``JAM`` (8) or more agents off their goals;
+- "trade places": fewer, and one of them stands on the goal of another that is off its goal too (a pair or
+  a chain that must pass each other, often in a corridor, which takes a detour or a pocket to undo);
+- "way blocked": fewer, and every goal of theirs is free (they cannot get there: agents at home in the way,
+  or a detour not found).
 Usage: python benchmarks/learning/failures.py PATHS.h5 [PATHS.h5 ...] [--window 30]
 """
 
@@ -26,6 +33,8 @@ from primalctl.errors import PrimalError
 
 MOTIONS = ("waits", "oscillates", "moves")
 COMPANY = ("near an agent on its goal", "near an agent", "alone")
+KINDS = ("jam", "trade places", "way blocked")
+JAM = 8
 
 
 def classify(paths: np.ndarray, goals: np.ndarray, window: int = 30) -> list[tuple[int, str, str]]:
@@ -43,19 +52,33 @@ def classify(paths: np.ndarray, goals: np.ndarray, window: int = 30) -> list[tup
     return out
 
 
-def tally(files: list[Path], window: int) -> tuple[Counter, int, int]:
-    """(counts of (motion, company) over the failed episodes' stuck agents, failed episodes, episodes)."""
+def episode_kind(paths: np.ndarray, goals: np.ndarray) -> str | None:
+    """The kind (KINDS) of a failed episode from its end state; None if every agent is on its goal."""
+    end = paths[-1]
+    off = np.flatnonzero(~(end == goals).all(axis=1))
+    if not off.size:
+        return None
+    if off.size >= JAM:
+        return KINDS[0]
+    held = (end[off][:, None, :] == goals[off][None, :, :]).all(axis=2)  # [a, b]: off agent a stands on b's goal
+    return KINDS[1] if held.any() else KINDS[2]
+
+
+def tally(files: list[Path], window: int) -> tuple[Counter, Counter, int]:
+    """(counts of (motion, company) over the failed episodes' stuck agents, counts of the failed episodes'
+    kinds, episodes)."""
     counts: Counter = Counter()
-    failed = total = 0
+    kinds: Counter = Counter()
+    total = 0
     for path in files:
         for k in range(count_episodes(path)):
             ep = read_episode(path, k)
             total += 1
             stuck = classify(ep.paths, ep.world.goals, window)
             if stuck:
-                failed += 1
+                kinds[episode_kind(ep.paths, ep.world.goals)] += 1
                 counts.update((m, c) for _, m, c in stuck)
-    return counts, failed, total
+    return counts, kinds, total
 
 
 def main(argv: list[str]) -> int:
@@ -64,11 +87,11 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--window", type=int, default=30, help="last steps looked at (default 30)")
     args = ap.parse_args(argv)
     try:
-        counts, failed, total = tally(args.files, args.window)
+        counts, kinds, total = tally(args.files, args.window)
     except PrimalError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
-    n = sum(counts.values())
+    n, failed = sum(counts.values()), sum(kinds.values())
     print(f"{failed} of {total} episodes failed; {n} agents off their goals at the end "
           f"(motion over the last {args.window} steps)\n")
     print("| motion | " + " | ".join(COMPANY) + " | all |")
@@ -77,6 +100,10 @@ def main(argv: list[str]) -> int:
         row = [counts[m, c] for c in COMPANY]
         print(f"| {m} | " + " | ".join(map(str, row)) + f" | {sum(row)} |")
     print("| all | " + " | ".join(str(sum(counts[m, c] for m in MOTIONS)) for c in COMPANY) + f" | {n} |")
+    print(f"\nfailed episodes by kind (jam: {JAM} or more agents off their goals)\n")
+    print("| " + " | ".join(KINDS) + " |")
+    print("|" + "---|" * len(KINDS))
+    print("| " + " | ".join(str(kinds[k]) for k in KINDS) + " |")
     return 0
 
 
