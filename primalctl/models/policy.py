@@ -3,7 +3,9 @@
 ``load_policy`` loads a ``train`` checkpoint, or the shipped model for the requested dimension and
 pred_step; ``ModelPolicy`` follows the evaluation's BatchPolicy protocol (reset(env), act(env, obs, info)).
 Greedy actions by default (over all actions: an invalid choice is the evaluation's to count and replace);
-``sample`` draws from the policy instead (at a ``temperature``). PRIMALc runs its prediction phase before every step.
+``sample`` draws from the policy instead (at a ``temperature``), from a random stream that each episode seeds from
+the policy's ``seed`` and its world, so that an episode's draws do not depend on which episodes ran before it in the
+same process (``eval --workers`` gives the results of one process). PRIMALc runs its prediction phase before every step.
 ``hold_goal`` R (not in PRIMAL; 0: off) keeps an agent that is on its goal there unless an agent not yet on
 its goal stands within R cells of it; ``give_way`` K (not in PRIMAL; 0: off) makes an agent on its goal step off
 when a neighbour that has not come closer to its own goal for K steps would be closer there (docs/evaluation.md).
@@ -11,6 +13,7 @@ when a neighbour that has not come closer to its own goal for K steps would be c
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 
 import numpy as np
@@ -48,6 +51,7 @@ class ModelPolicy:
         self.give_way = give_way
         self._best = self._since = None  # per agent: its closest distance to its goal yet, and steps since then
         self.source = source
+        self.seed = seed
         self.actor = TeamActor(self.net, cfg.pred_step, cfg.prediction, device, seed=seed, bf16=bf16)
         self.state = None
         extra = " + heuristic channels" if self.spec.heuristic else ""
@@ -66,6 +70,7 @@ class ModelPolicy:
             raise ConfigError(f"the environment observes {env.spec_obs}, the network expects {self.spec}; "
                               "make the environment with policy.env_kwargs()")
         self.actor.forget(env)
+        self.actor.generator.manual_seed(episode_seed(self.seed, env))
         self.state = self.actor.initial_state(env.config.num_agents)
         self._best = self._since = None
 
@@ -113,6 +118,17 @@ class ModelPolicy:
             better = dist[stuck[:, None], beside] < here[stuck, None]
             out[occupant[(occupant >= 0) & better]] = True
         return out & env.on_goal
+
+
+def episode_seed(seed: int, env: MAPFEnv) -> int:
+    """A 63-bit seed for one episode's draws: ``seed`` mixed with the world (obstacles, starts, goals)."""
+    world = env.world
+    h = hashlib.blake2b(np.int64(seed).tobytes(), digest_size=8)
+    for part, dtype in ((world.obstacles, np.bool_), (world.starts, np.int64), (world.goals, np.int64)):
+        a = np.ascontiguousarray(part, dtype=dtype)
+        h.update(str(a.shape).encode())
+        h.update(a.tobytes())
+    return int.from_bytes(h.digest(), "little") >> 1
 
 
 def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto",

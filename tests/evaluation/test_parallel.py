@@ -31,3 +31,12 @@ def test_workers_share_the_cores_for_the_network_threads(monkeypatch):
     monkeypatch.setenv("OMP_NUM_THREADS", "5")  # the user's own setting wins
     _share_cores(1)
     assert os.environ["OMP_NUM_THREADS"] == "5"
+
+
+def test_two_workers_equal_one_with_a_sampled_model():
+    cells = [generated_cell(2, 10, 0.2, 6, 3, seed=2)]
+    factory = policy_factory("model", checkpoint=None, dim=2, pred_step=0, device="cpu", sample=True,
+                             temperature=2.0)
+    runs = [evaluate(EvalSpec(factory, "model", cells, workers=w, keep_paths=-1)) for w in (1, 2)]
+    for ra, rb in zip(runs[0].records, runs[1].records, strict=True):
+        np.testing.assert_array_equal(ra.paths, rb.paths)
