@@ -92,6 +92,12 @@ def eval_cmd(
     give_way: Annotated[int, typer.Option(
         help="Make an agent on its goal step off when a neighbour stuck for this many steps (no closer to its "
              "goal) would be closer in its cell (not in PRIMAL; 0: off; docs/evaluation.md).")] = 0,
+    give_way_reach: Annotated[int, typer.Option(
+        help="With --give-way: agents on their goals up to this many moves along the stuck agent's shortest path "
+             "give way too (1: neighbours only).")] = 1,
+    give_way_stay_off: Annotated[int, typer.Option(
+        help="With --give-way: an agent that gave way may not step back into its cell for this many steps "
+             "(0: off).")] = 0,
     bf16: Annotated[bool, typer.Option(help="Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs).")]
     = False,
     workers: Annotated[int, typer.Option(help="Episodes in parallel processes.")] = 1,
@@ -119,7 +125,7 @@ def eval_cmd(
                                            scen, suite, suite_max_size, suite_max_agents))
     plan_outputs(out, save_paths, animate, workers)
     factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample, bf16, heuristic, temperature,
-                                hold_goal, give_way)
+                                hold_goal, give_way, give_way_reach, give_way_stay_off)
     if note:
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None

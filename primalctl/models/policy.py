@@ -8,7 +8,9 @@ the policy's ``seed`` and its world, so that an episode's draws do not depend on
 same process (``eval --workers`` gives the results of one process). PRIMALc runs its prediction phase before every step.
 ``hold_goal`` R (not in PRIMAL; 0: off) keeps an agent that is on its goal there unless an agent not yet on
 its goal stands within R cells of it; ``give_way`` K (not in PRIMAL; 0: off) makes an agent on its goal step off
-when a neighbour that has not come closer to its own goal for K steps would be closer there (docs/evaluation.md).
+when a neighbour that has not come closer to its own goal for K steps would be closer there, or (``give_way_reach``
+R > 1) when it stands on that agent's shortest path up to R moves ahead; ``give_way_stay_off`` S keeps an agent that
+gave way from stepping back into the cell it left for S steps (docs/evaluation.md).
 """
 
 from __future__ import annotations
@@ -35,13 +37,17 @@ from primalctl.shipped import shipped_model_path
 class ModelPolicy:
     def __init__(self, net: PrimalNet, cfg: TrainConfig, device: torch.device, sample: bool = False,
                  source: str = "", seed: int = 0, bf16: bool = False, temperature: float = 1.0,
-                 hold_goal: int = 0, give_way: int = 0) -> None:
+                 hold_goal: int = 0, give_way: int = 0, give_way_reach: int = 1, give_way_stay_off: int = 0) -> None:
         if not temperature > 0:
             raise ConfigError(f"temperature {temperature} must be above 0 (1: the policy's own probabilities)")
         if hold_goal < 0:
             raise ConfigError(f"hold_goal {hold_goal} must be 0 (off) or a radius in cells")
         if give_way < 0:
             raise ConfigError(f"give_way {give_way} must be 0 (off) or a number of steps")
+        if give_way_reach < 1:
+            raise ConfigError(f"give_way_reach {give_way_reach} must be 1 (neighbours) or more moves along the path")
+        if give_way_stay_off < 0:
+            raise ConfigError(f"give_way_stay_off {give_way_stay_off} must be 0 (off) or a number of steps")
         self.net = net.to(device).eval()
         self.cfg = cfg
         self.spec: ObservationSpec = net.spec
@@ -49,7 +55,10 @@ class ModelPolicy:
         self.temperature = temperature
         self.hold_goal = hold_goal
         self.give_way = give_way
+        self.give_way_reach = give_way_reach
+        self.give_way_stay_off = give_way_stay_off
         self._best = self._since = None  # per agent: its closest distance to its goal yet, and steps since then
+        self._left = self._off_for = None  # per agent: the cell it gave way from, and steps it must stay off it
         self.source = source
         self.seed = seed
         self.actor = TeamActor(self.net, cfg.pred_step, cfg.prediction, device, seed=seed, bf16=bf16)
@@ -57,7 +66,10 @@ class ModelPolicy:
         extra = " + heuristic channels" if self.spec.heuristic else ""
         how = "" if not sample else ", sampled" if temperature == 1.0 else f", sampled at temperature {temperature:g}"
         hold = f", holding goals within {hold_goal}" if hold_goal else ""
-        hold += f", giving way to agents stuck {give_way} steps" if give_way else ""
+        if give_way:
+            hold += f", giving way to agents stuck {give_way} steps"
+            hold += f" up to {give_way_reach} moves ahead" if give_way_reach > 1 else ""
+            hold += f", staying off {give_way_stay_off} steps" if give_way_stay_off else ""
         self.name = ("PRIMALc" if cfg.pred_step else "PRIMAL") + extra + f" ({Path(source).name or 'model'}{how}{hold})"
 
     def env_kwargs(self) -> dict:
@@ -73,6 +85,7 @@ class ModelPolicy:
         self.actor.generator.manual_seed(episode_seed(self.seed, env))
         self.state = self.actor.initial_state(env.config.num_agents)
         self._best = self._since = None
+        self._left = self._off_for = None
 
     @torch.inference_mode()
     def act(self, env: MAPFEnv, obs: dict | None = None, info: dict | None = None) -> np.ndarray:
@@ -85,6 +98,8 @@ class ModelPolicy:
         if self.hold_goal:
             actions[self.held(env)] = 0
         if self.give_way:
+            if self.give_way_stay_off:
+                self._stay_off(env, actions)
             movers = np.flatnonzero(self.giving_way(env) & step.valid[:, 1:].any(axis=1))
             if movers.size:
                 logits = step.out.logits.float()[torch.from_numpy(movers).to(step.out.logits.device)]
@@ -92,7 +107,20 @@ class ModelPolicy:
                 moves[:, 0] = False  # anything but staying
                 actions[movers] = select_actions(logits, moves, greedy=not self.sample, generator=self.actor.generator,
                                                  temperature=self.temperature).cpu().numpy()
+                if self.give_way_stay_off:
+                    self._left[movers] = env.occ.cells[movers]
+                    self._off_for[movers] = self.give_way_stay_off
         return actions
+
+    def _stay_off(self, env: MAPFEnv, actions: np.ndarray) -> None:
+        """Agents that gave way in the last ``give_way_stay_off`` steps stay instead of stepping back (in place)."""
+        cells = env.occ.cells
+        if self._left is None:
+            self._left, self._off_for = np.full(len(cells), -1, dtype=np.int64), np.zeros(len(cells), dtype=np.int64)
+        off = self._off_for > 0
+        back = off & (cells + action_offsets(env)[actions] == self._left)
+        actions[back] = 0
+        self._off_for[off] -= 1
 
     def held(self, env: MAPFEnv) -> np.ndarray:
         """(N,) bool: agents on their goals with no agent that is not on its goal within ``hold_goal`` cells."""
@@ -113,11 +141,28 @@ class ModelPolicy:
         stuck = np.flatnonzero(self._since >= self.give_way)
         out = np.zeros(len(cells), dtype=bool)
         if stuck.size:
-            beside = cells[stuck, None] + action_offsets(env)[None, 1:]  # (S, A - 1) neighbouring cells
+            offsets = action_offsets(env)[1:]
+            beside = cells[stuck, None] + offsets[None, :]  # (S, A - 1) neighbouring cells
             occupant = env.occ.occ.ravel()[beside] - 1  # -1: nobody there
-            better = dist[stuck[:, None], beside] < here[stuck, None]
+            better = dist[stuck[:, None], beside] < here[stuck, None]  # (unreachable cells: -1, nobody there)
             out[occupant[(occupant >= 0) & better]] = True
+            ahead = cells[stuck]
+            for _ in range(self.give_way_reach if self.give_way_reach > 1 else 0):  # along its shortest path
+                ahead = _downhill(dist, stuck, ahead, offsets)
+                occupant = env.occ.occ.ravel()[ahead] - 1
+                out[occupant[occupant >= 0]] = True
         return out & env.on_goal
+
+
+def _downhill(dist: np.ndarray, agents: np.ndarray, cells: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+    """(S,) the next cell on each agent's shortest path to its goal from ``cells`` (the first neighbour of least
+    distance; the cell itself where none is closer, e.g. on the goal)."""
+    nb = cells[:, None] + offsets[None, :]
+    d = dist[agents[:, None], nb].astype(np.int64)
+    d[d < 0] = np.iinfo(np.int64).max  # obstacles and unreachable cells
+    k = d.argmin(axis=1)
+    closer = d[np.arange(len(cells)), k] < dist[agents, cells]
+    return np.where(closer, nb[np.arange(len(cells)), k], cells)
 
 
 def episode_seed(seed: int, env: MAPFEnv) -> int:
@@ -133,7 +178,8 @@ def episode_seed(seed: int, env: MAPFEnv) -> int:
 
 def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto",
                 sample: bool = False, bf16: bool = False, heuristic: bool = False,
-                temperature: float = 1.0, hold_goal: int = 0, give_way: int = 0) -> ModelPolicy:
+                temperature: float = 1.0, hold_goal: int = 0, give_way: int = 0, give_way_reach: int = 1,
+                give_way_stay_off: int = 0) -> ModelPolicy:
     """The policy of a checkpoint (checked against dim and pred_step), or the shipped model (``heuristic``:
     the one trained with heuristic channels); ``bf16`` runs the network under bfloat16 autocast (faster on
     CPUs with bf16 support and on GPUs). With a checkpoint, ``heuristic`` insists that it observes them.
@@ -154,4 +200,5 @@ def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: st
         raise CheckpointError(f"{path} was trained without heuristic channels (world.heuristic); "
                               "drop --heuristic, or give a checkpoint trained with them")
     return ModelPolicy(net, cfg, pick_device(device), sample=sample, source=str(path), bf16=bf16,
-                       temperature=temperature, hold_goal=hold_goal, give_way=give_way)
+                       temperature=temperature, hold_goal=hold_goal, give_way=give_way, give_way_reach=give_way_reach,
+                       give_way_stay_off=give_way_stay_off)

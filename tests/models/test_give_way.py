@@ -12,13 +12,15 @@ from primalctl.models.policy import ModelPolicy
 from tests.models.nets import RIGHT, forced_net
 
 STAY = 0
+LEFT = 4
 
 
-def _rollout(text, give_way, steps, sample=False):
-    """Every agent's network wants to stay; returns the actions chosen at each step (nothing moves before)."""
+def _rollout(text, give_way, steps, sample=False, want=STAY, **rules):
+    """Every agent's network wants action ``want`` (stay by default); returns the actions chosen at each step."""
     env = MAPFEnv(world=world_from_ascii(text), view_size=5, copy_obs=False)
     obs, info = env.reset()
-    policy = ModelPolicy(forced_net(env, STAY), TrainConfig(), torch.device("cpu"), give_way=give_way, sample=sample)
+    policy = ModelPolicy(forced_net(env, want), TrainConfig(), torch.device("cpu"), give_way=give_way, sample=sample,
+                         **rules)
     policy.reset(env)
     chosen = []
     for _ in range(steps):
@@ -58,7 +60,34 @@ def test_an_agent_with_no_free_cell_beside_it_stays():
     assert (chosen == STAY).all()
 
 
+def test_reach_makes_an_agent_at_home_further_along_the_path_give_way():
+    # B (0,0) wants b (0,4); A stands at home two moves ahead on B's only way: not beside B
+    near, _, _ = _rollout("B.A.b", give_way=3, steps=5)
+    assert (near == STAY).all()  # reach 1 (neighbours only): A never moves
+    far, policy, _ = _rollout("B.A.b", give_way=3, steps=3, give_way_reach=2)
+    np.testing.assert_array_equal(far[:, 1], [STAY, STAY, STAY])  # B: what the network says
+    assert list(far[:2, 0]) == [STAY, STAY] and far[2, 0] != STAY  # A: steps off once B has waited 3 steps
+    assert "up to 2 moves ahead" in policy.name
+    # b lies behind B: A is not on B's way, however far the reach
+    behind, _, _ = _rollout("bB.A.", give_way=3, steps=5, give_way_reach=3)
+    assert (behind == STAY).all()
+
+
+def test_an_agent_that_gave_way_stays_off_its_cell_for_s_steps():
+    # every network wants LEFT: B (0,0) pushes at the edge and never gets anywhere; A, at home at (0,1), can only
+    # give way to the right, and then wants straight back
+    back, _, _ = _rollout("BA.b", give_way=3, steps=5, want=LEFT)
+    np.testing.assert_array_equal(back[:, 0], [LEFT, LEFT, RIGHT, LEFT, RIGHT])  # steps back at once, again
+    off, policy, _ = _rollout("BA.b", give_way=3, steps=8, want=LEFT, give_way_stay_off=3)
+    np.testing.assert_array_equal(off[:, 0], [LEFT, LEFT, RIGHT, STAY, STAY, STAY, LEFT, RIGHT])
+    assert "staying off 3 steps" in policy.name
+
+
 def test_negative_steps_are_refused():
     env = MAPFEnv(world=world_from_ascii("A."), view_size=5, copy_obs=False)
     with pytest.raises(ConfigError, match="give_way -1"):
         ModelPolicy(forced_net(env, RIGHT), TrainConfig(), torch.device("cpu"), give_way=-1)
+    with pytest.raises(ConfigError, match="give_way_reach 0"):
+        ModelPolicy(forced_net(env, RIGHT), TrainConfig(), torch.device("cpu"), give_way=5, give_way_reach=0)
+    with pytest.raises(ConfigError, match="give_way_stay_off -2"):
+        ModelPolicy(forced_net(env, RIGHT), TrainConfig(), torch.device("cpu"), give_way=5, give_way_stay_off=-2)
