@@ -59,6 +59,7 @@ class ModelPolicy:
         self.give_way_stay_off = give_way_stay_off
         self._best = self._since = None  # per agent: its closest distance to its goal yet, and steps since then
         self._left = self._off_for = None  # per agent: the cell it gave way from, and steps it must stay off it
+        # (all four set by reset)
         self.source = source
         self.seed = seed
         self.actor = TeamActor(self.net, cfg.pred_step, cfg.prediction, device, seed=seed, bf16=bf16)
@@ -84,8 +85,11 @@ class ModelPolicy:
         self.actor.forget(env)
         self.actor.generator.manual_seed(episode_seed(self.seed, env))
         self.state = self.actor.initial_state(env.config.num_agents)
-        self._best = self._since = None
-        self._left = self._off_for = None
+        n = env.config.num_agents
+        if self.give_way:  # counted from the starts: the first step is one step without a new closest distance
+            self._best = env.goal_distances()[np.arange(n), env.occ.cells].copy()
+            self._since = np.zeros(n, dtype=np.int64)
+        self._left, self._off_for = np.full(n, -1, dtype=np.int64), np.zeros(n, dtype=np.int64)
 
     @torch.inference_mode()
     def act(self, env: MAPFEnv, obs: dict | None = None, info: dict | None = None) -> np.ndarray:
@@ -114,11 +118,8 @@ class ModelPolicy:
 
     def _stay_off(self, env: MAPFEnv, actions: np.ndarray) -> None:
         """Agents that gave way in the last ``give_way_stay_off`` steps stay instead of stepping back (in place)."""
-        cells = env.occ.cells
-        if self._left is None:
-            self._left, self._off_for = np.full(len(cells), -1, dtype=np.int64), np.zeros(len(cells), dtype=np.int64)
         off = self._off_for > 0
-        back = off & (cells + action_offsets(env)[actions] == self._left)
+        back = off & (env.occ.cells + action_offsets(env)[actions] == self._left)
         actions[back] = 0
         self._off_for[off] -= 1
 
@@ -129,12 +130,11 @@ class ModelPolicy:
 
     def giving_way(self, env: MAPFEnv) -> np.ndarray:
         """(N,) bool: agents on their goals beside an agent that is stuck (no new closest distance to its goal for
-        ``give_way`` steps) and that would be closer to its goal in their cell. Call once per step: it counts."""
+        ``give_way`` steps) and that would be closer to its goal in their cell, or (``give_way_reach`` R > 1) that
+        stand on its shortest path up to R moves ahead. Call once per step: it counts."""
         cells = env.occ.cells
         dist = env.goal_distances()
         here = dist[np.arange(len(cells)), cells]
-        if self._best is None:
-            self._best, self._since = here.copy(), np.zeros(len(cells), dtype=np.int64)
         closer = here < self._best
         np.minimum(self._best, here, out=self._best)
         self._since = np.where(closer | (here == 0), 0, self._since + 1)
@@ -142,15 +142,17 @@ class ModelPolicy:
         out = np.zeros(len(cells), dtype=bool)
         if stuck.size:
             offsets = action_offsets(env)[1:]
+            who = env.occ.occ.ravel()  # agent index + 1 per cell, 0: nobody
             beside = cells[stuck, None] + offsets[None, :]  # (S, A - 1) neighbouring cells
-            occupant = env.occ.occ.ravel()[beside] - 1  # -1: nobody there
+            occupant = who[beside] - 1  # -1: nobody there
             better = dist[stuck[:, None], beside] < here[stuck, None]  # (unreachable cells: -1, nobody there)
             out[occupant[(occupant >= 0) & better]] = True
-            ahead = cells[stuck]
-            for _ in range(self.give_way_reach if self.give_way_reach > 1 else 0):  # along its shortest path
-                ahead = _downhill(dist, stuck, ahead, offsets)
-                occupant = env.occ.occ.ravel()[ahead] - 1
-                out[occupant[occupant >= 0]] = True
+            if self.give_way_reach > 1:  # along its shortest path (the first cell is a closer neighbour, above)
+                ahead = cells[stuck]
+                for _ in range(self.give_way_reach):
+                    ahead = _downhill(dist, stuck, ahead, offsets)
+                    occupant = who[ahead] - 1
+                    out[occupant[occupant >= 0]] = True
         return out & env.on_goal
 
 
