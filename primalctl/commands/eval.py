@@ -98,6 +98,10 @@ def eval_cmd(
     give_way_stay_off: Annotated[int, typer.Option(
         help="With --give-way: an agent that gave way may not step back into its cell for this many steps "
              "(0: off).")] = 0,
+    detour: Annotated[int, typer.Option(
+        help="Give an agent stuck this many steps (no closer to its goal) a shortest path around the agents on "
+             "their goals in its view, shown in its heuristic channels (not in PRIMAL; needs --heuristic or a "
+             "checkpoint with heuristic channels; 0: off; docs/evaluation.md).")] = 0,
     bf16: Annotated[bool, typer.Option(help="Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs).")]
     = False,
     workers: Annotated[int, typer.Option(help="Episodes in parallel processes.")] = 1,
@@ -125,7 +129,7 @@ def eval_cmd(
                                            scen, suite, suite_max_size, suite_max_agents))
     plan_outputs(out, save_paths, animate, workers)
     factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample, bf16, heuristic, temperature,
-                                hold_goal, give_way, give_way_reach, give_way_stay_off)
+                                hold_goal, give_way, give_way_reach, give_way_stay_off, detour)
     if note:
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None

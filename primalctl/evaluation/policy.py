@@ -141,7 +141,7 @@ def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
 def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool,
                  bf16: bool = False, heuristic: bool = False, temperature: float = 1.0,
                  hold_goal: int = 0, give_way: int = 0, give_way_reach: int = 1,
-                 give_way_stay_off: int = 0) -> BatchPolicy:
+                 give_way_stay_off: int = 0, detour: int = 0) -> BatchPolicy:
     """The trained model (``primalctl.models.policy.load_policy``); checkpoint None: the shipped one
     (``heuristic``: the one with heuristic channels)."""
     path = Path(checkpoint) if checkpoint is not None else None
@@ -156,7 +156,8 @@ def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, 
     try:
         return load_policy(path, dim=dim, pred_step=pred_step, device=device, sample=sample, bf16=bf16,
                            heuristic=heuristic, temperature=temperature, hold_goal=hold_goal,
-                           give_way=give_way, give_way_reach=give_way_reach, give_way_stay_off=give_way_stay_off)
+                           give_way=give_way, give_way_reach=give_way_reach, give_way_stay_off=give_way_stay_off,
+                           detour=detour)
     except PrimalError:
         raise
     except Exception as exc:  # a corrupt file surfaces as whatever its reader raises
@@ -170,7 +171,7 @@ POLICIES = {"model": model_policy, "shortest-path": shortest_path_policy}
 
 def policy_factory(kind: str, **kwargs: Any) -> PolicyFactory:
     """The factory of ``--policy KIND`` (``model`` takes checkpoint, dim, pred_step, device, sample, bf16,
-    heuristic, temperature, hold_goal, give_way, give_way_reach, give_way_stay_off)."""
+    heuristic, temperature, hold_goal, give_way, give_way_reach, give_way_stay_off, detour)."""
     if kind not in POLICIES:
         raise EvaluationError(f"policy {kind!r} is not one of {', '.join(POLICIES)}")
     return PolicyFactory(POLICIES[kind], kwargs if kind == "model" else {})

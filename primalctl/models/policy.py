@@ -10,7 +10,10 @@ same process (``eval --workers`` gives the results of one process). PRIMALc runs
 its goal stands within R cells of it; ``give_way`` K (not in PRIMAL; 0: off) makes an agent on its goal step off
 when a neighbour that has not come closer to its own goal for K steps would be closer there, or (``give_way_reach``
 R > 1) when it stands on that agent's shortest path up to R moves ahead; ``give_way_stay_off`` S keeps an agent that
-gave way from stepping back into the cell it left for S steps (docs/evaluation.md).
+gave way from stepping back into the cell it left for S steps; ``detour`` K (not in PRIMAL; 0: off; needs heuristic
+channels) gives an agent that has not come closer to its goal for K steps a shortest path around the agents on their
+goals that it sees, when its goal stays reachable within DETOUR_EXTRA more moves: its heuristic channels show the
+detour until it reaches its goal or makes no progress on it for 2K steps (docs/evaluation.md).
 """
 
 from __future__ import annotations
@@ -33,11 +36,14 @@ from primalctl.models.prediction import action_offsets, select_actions
 from primalctl.models.trainer import pick_device
 from primalctl.shipped import shipped_model_path
 
+DETOUR_EXTRA = 30  # the longest detour taken: this many moves more than the shortest path ignoring agents
+
 
 class ModelPolicy:
     def __init__(self, net: PrimalNet, cfg: TrainConfig, device: torch.device, sample: bool = False,
                  source: str = "", seed: int = 0, bf16: bool = False, temperature: float = 1.0,
-                 hold_goal: int = 0, give_way: int = 0, give_way_reach: int = 1, give_way_stay_off: int = 0) -> None:
+                 hold_goal: int = 0, give_way: int = 0, give_way_reach: int = 1, give_way_stay_off: int = 0,
+                 detour: int = 0) -> None:
         if not temperature > 0:
             raise ConfigError(f"temperature {temperature} must be above 0 (1: the policy's own probabilities)")
         if hold_goal < 0:
@@ -48,6 +54,11 @@ class ModelPolicy:
             raise ConfigError(f"give_way_reach {give_way_reach} must be 1 (neighbours) or more moves along the path")
         if give_way_stay_off < 0:
             raise ConfigError(f"give_way_stay_off {give_way_stay_off} must be 0 (off) or a number of steps")
+        if detour < 0:
+            raise ConfigError(f"detour {detour} must be 0 (off) or a number of steps")
+        if detour and not net.spec.heuristic:
+            raise ConfigError("detours are shown in the heuristic channels, and this network observes none; "
+                              "use a model trained with heuristic channels (eval --heuristic)")
         self.net = net.to(device).eval()
         self.cfg = cfg
         self.spec: ObservationSpec = net.spec
@@ -57,6 +68,8 @@ class ModelPolicy:
         self.give_way = give_way
         self.give_way_reach = give_way_reach
         self.give_way_stay_off = give_way_stay_off
+        self.detour = detour
+        self._detouring = None  # per agent: it follows a detour (set by reset)
         self._best = self._since = None  # per agent: its closest distance to its goal yet, and steps since then
         self._left = self._off_for = None  # per agent: the cell it gave way from, and steps it must stay off it
         # (all four set by reset)
@@ -71,6 +84,7 @@ class ModelPolicy:
             hold += f", giving way to agents stuck {give_way} steps"
             hold += f" up to {give_way_reach} moves ahead" if give_way_reach > 1 else ""
             hold += f", staying off {give_way_stay_off} steps" if give_way_stay_off else ""
+        hold += f", detouring after {detour} steps stuck" if detour else ""
         self.name = ("PRIMALc" if cfg.pred_step else "PRIMAL") + extra + f" ({Path(source).name or 'model'}{how}{hold})"
 
     def env_kwargs(self) -> dict:
@@ -86,13 +100,18 @@ class ModelPolicy:
         self.actor.generator.manual_seed(episode_seed(self.seed, env))
         self.state = self.actor.initial_state(env.config.num_agents)
         n = env.config.num_agents
-        if self.give_way:  # counted from the starts: the first step is one step without a new closest distance
+        if self.give_way or self.detour:  # counted from the starts: the first step is one without a new closest one
             self._best = env.goal_distances()[np.arange(n), env.occ.cells].copy()
             self._since = np.zeros(n, dtype=np.int64)
         self._left, self._off_for = np.full(n, -1, dtype=np.int64), np.zeros(n, dtype=np.int64)
+        self._detouring = np.zeros(n, dtype=bool)
 
     @torch.inference_mode()
     def act(self, env: MAPFEnv, obs: dict | None = None, info: dict | None = None) -> np.ndarray:
+        if self.give_way or self.detour:
+            self._count(env)
+        if self.detour:
+            self._reroute(env)
         step = self.actor.step([env], self.state, sample=self.sample, valid_only=False, temperature=self.temperature)
         self.state = step.out.state
         actions = step.actions
@@ -116,6 +135,38 @@ class ModelPolicy:
                     self._off_for[movers] = self.give_way_stay_off
         return actions
 
+    def _count(self, env: MAPFEnv) -> None:
+        """Per agent, its closest distance to its goal yet and the steps since it came closer (once per step)."""
+        here = env.goal_distances()[np.arange(env.config.num_agents), env.occ.cells]
+        closer = here < self._best
+        np.minimum(self._best, here, out=self._best)
+        self._since = np.where(closer | (here == 0), 0, self._since + 1)
+
+    def _restart(self, env: MAPFEnv, agent: int) -> None:
+        """Count ``agent``'s progress afresh on the field it has now."""
+        self._best[agent] = env.goal_distances()[agent, env.occ.cells[agent]]
+        self._since[agent] = 0
+
+    def _reroute(self, env: MAPFEnv) -> None:
+        """End detours that reached their goals or made no progress for 2K steps, and try one (every K steps)
+        for each agent stuck K steps: around the agents on their goals within its view."""
+        on_goal, k = env.on_goal, self.detour
+        for i in np.flatnonzero(self._detouring & (on_goal | (self._since >= 2 * k))):
+            env.reroute(int(i))
+            self._detouring[i] = False
+            self._restart(env, int(i))
+        tries = np.flatnonzero(~self._detouring & ~on_goal & (self._since >= k) & (self._since % k == 0))
+        if not tries.size:
+            return
+        pos, cells, homes = env.positions, env.occ.cells, np.flatnonzero(on_goal)
+        radius, dist = self.spec.view_size // 2, env.goal_distances()
+        for i in tries:
+            seen = homes[np.abs(pos[homes] - pos[i]).max(axis=1) <= radius]
+            limit = int(dist[i, cells[i]]) + DETOUR_EXTRA
+            if seen.size and env.reroute(int(i), cells[seen], limit=limit):
+                self._detouring[i] = True
+                self._restart(env, int(i))
+
     def _stay_off(self, env: MAPFEnv, actions: np.ndarray) -> None:
         """Agents that gave way in the last ``give_way_stay_off`` steps stay instead of stepping back (in place)."""
         off = self._off_for > 0
@@ -131,13 +182,10 @@ class ModelPolicy:
     def giving_way(self, env: MAPFEnv) -> np.ndarray:
         """(N,) bool: agents on their goals beside an agent that is stuck (no new closest distance to its goal for
         ``give_way`` steps) and that would be closer to its goal in their cell, or (``give_way_reach`` R > 1) that
-        stand on its shortest path up to R moves ahead. Call once per step: it counts."""
+        stand on its shortest path up to R moves ahead (counts from ``_count``, this step)."""
         cells = env.occ.cells
         dist = env.goal_distances()
         here = dist[np.arange(len(cells)), cells]
-        closer = here < self._best
-        np.minimum(self._best, here, out=self._best)
-        self._since = np.where(closer | (here == 0), 0, self._since + 1)
         stuck = np.flatnonzero(self._since >= self.give_way)
         out = np.zeros(len(cells), dtype=bool)
         if stuck.size:
@@ -181,11 +229,12 @@ def episode_seed(seed: int, env: MAPFEnv) -> int:
 def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto",
                 sample: bool = False, bf16: bool = False, heuristic: bool = False,
                 temperature: float = 1.0, hold_goal: int = 0, give_way: int = 0, give_way_reach: int = 1,
-                give_way_stay_off: int = 0) -> ModelPolicy:
+                give_way_stay_off: int = 0, detour: int = 0) -> ModelPolicy:
     """The policy of a checkpoint (checked against dim and pred_step), or the shipped model (``heuristic``:
     the one trained with heuristic channels); ``bf16`` runs the network under bfloat16 autocast (faster on
     CPUs with bf16 support and on GPUs). With a checkpoint, ``heuristic`` insists that it observes them.
-    ``temperature`` scales the logits of sampled actions (``sample``); ``hold_goal``, ``give_way``: see the module."""
+    ``temperature`` scales the logits of sampled actions (``sample``); ``hold_goal``, ``give_way``, ``detour``: see
+    the module."""
     if checkpoint is None:
         path = shipped_model_path(dim, pred_step, heuristic)
         if not path.is_file():
@@ -203,4 +252,4 @@ def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: st
                               "drop --heuristic, or give a checkpoint trained with them")
     return ModelPolicy(net, cfg, pick_device(device), sample=sample, source=str(path), bf16=bf16,
                        temperature=temperature, hold_goal=hold_goal, give_way=give_way, give_way_reach=give_way_reach,
-                       give_way_stay_off=give_way_stay_off)
+                       give_way_stay_off=give_way_stay_off, detour=detour)

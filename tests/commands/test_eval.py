@@ -144,6 +144,8 @@ def test_two_workers_give_the_same_results(tmp_path):
     (["--agents", 4, "--size", 6, "--give-way", 5, "--give-way-reach", 0], "--give-way-reach 0 must be 1"),
     (["--agents", 4, "--size", 6, "--give-way", 5, "--give-way-stay-off", -1], "--give-way-stay-off -1 must be 0"),
     (["--agents", 4, "--size", 6, "--give-way-stay-off", 3], "--give-way-stay-off tunes --give-way"),
+    (["--agents", 4, "--size", 6, "--detour", -1], "--detour -1 must be 0 (off) or a number of steps"),
+    (["--agents", 4, "--size", 6, "--policy", "shortest-path", "--detour", 5], "--detour is for --policy model"),
 ])
 def test_bad_input_gives_one_line(tmp_path, args, fragment):
     one_line_error(run_eval(*args, "--out", tmp_path / "e"), fragment)
@@ -215,11 +217,11 @@ class FakeModels:
         self.calls, self.fail = [], fail
 
     def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic, temperature, hold_goal,
-                    give_way, give_way_reach, give_way_stay_off):
+                    give_way, give_way_reach, give_way_stay_off, detour):
         from primalctl.evaluation.policy import ShortestPathBaseline
 
         self.calls.append((checkpoint, dim, pred_step, device, sample, bf16, heuristic, temperature, hold_goal,
-                           give_way, give_way_reach, give_way_stay_off))
+                           give_way, give_way_reach, give_way_stay_off, detour))
         if self.fail:
             raise self.fail
         models = self
@@ -251,18 +253,18 @@ def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, mon
     ckpt.write_bytes(b"weights")
     res = runner.invoke(app, ["eval", "--checkpoint", str(ckpt), "--pred-step", "2", "--device", "cpu", "--sample",
                               "--temperature", "0.5", "--bf16", "--hold-goal", "3", "--give-way", "5", "--size", "8",
-                              "--give-way-reach", "2", "--give-way-stay-off", "3", "--agents", "3", "--episodes", "1",
-                              "--out", str(tmp_path / "m")])
+                              "--give-way-reach", "2", "--give-way-stay-off", "3", "--detour", "4", "--agents", "3",
+                              "--episodes", "1", "--out", str(tmp_path / "m")])
     ok(res)
-    assert fake.calls == [(ckpt, 2, 2, "cpu", True, True, False, 0.5, 3, 5, 2, 3)]
+    assert fake.calls == [(ckpt, 2, 2, "cpu", True, True, False, 0.5, 3, 5, 2, 3, 4)]
     assert fake.channels == 4 + 2
     assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model"
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--dim", "3",
                            "--out", str(tmp_path / "m3")]))
-    assert fake.calls[-1] == (None, 3, 0, "auto", False, False, False, 1.0, 0, 0, 1, 0)
+    assert fake.calls[-1] == (None, 3, 0, "auto", False, False, False, 1.0, 0, 0, 1, 0, 0)
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--heuristic",
                            "--out", str(tmp_path / "mh")]))
-    assert fake.calls[-1] == (None, 2, 0, "auto", False, False, True, 1.0, 0, 0, 1, 0)
+    assert fake.calls[-1] == (None, 2, 0, "auto", False, False, True, 1.0, 0, 0, 1, 0, 0)
 
 
 def test_unreadable_checkpoint_is_one_line_naming_it(tmp_path, monkeypatch):

@@ -376,3 +376,49 @@ def _bfs(free, goal):
                         nxt.append(n)
         frontier = nxt
     return dist
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_reroute_gives_one_agent_the_field_around_extra_walls_and_back(dim):
+    from primalctl.core.generators import random_world
+
+    rng = np.random.default_rng(11)
+    world = random_world(rng, dim, 7, 0.2, 4)
+    env = MAPFEnv(world=world, view_size=5, heuristic=True, copy_obs=False)
+    env.reset()
+    world_field = env.goal_distances().copy()
+    views = env.observer.view.copy()
+    walls = np.asarray([env.occ.cells[2], env.occ.cells[3]])  # two other agents as walls for agent 0
+    if not env.reroute(0, walls):
+        pytest.skip("agent 0's goal is cut off by the two walls in this world")
+    free = ~world.obstacles
+    blocked = free.copy()
+    for p in world.starts[2:]:
+        blocked[tuple(p)] = False
+    blocked[tuple(world.goals[0])] = True
+    expected = _bfs(blocked, tuple(world.goals[0]))
+    pad = env.grid.pad
+    got = env.goal_distances()[0].reshape(env.grid.blocked.shape)[(slice(pad, -pad),) * dim]
+    np.testing.assert_array_equal(got, expected)
+    np.testing.assert_array_equal(env.goal_distances()[1:], world_field[1:])  # the other agents keep theirs
+    np.testing.assert_array_equal(env.observer.view[1:], views[1:])
+    env.reroute(0)
+    np.testing.assert_array_equal(env.goal_distances(), world_field)
+    np.testing.assert_array_equal(env.observer.view, views)
+
+
+def test_reroute_refuses_a_wall_that_cuts_the_goal_off_or_a_path_over_the_limit():
+    env = MAPFEnv(world=world_from_ascii("""
+    A.B.a
+    .###.
+    .....
+    """), view_size=5, heuristic=True, copy_obs=False)
+    env.reset()
+    field = env.goal_distances().copy()
+    b_cell = env.occ.cells[1:2]
+    assert not env.reroute(0, b_cell, limit=7)  # around B is 8 moves
+    np.testing.assert_array_equal(env.goal_distances(), field)
+    assert env.reroute(0, b_cell, limit=8) and env.goal_distances()[0, env.occ.cells[0]] == 8
+    cut = MAPFEnv(world=world_from_ascii("A.B.a"), view_size=5, heuristic=True)
+    cut.reset()
+    assert not cut.reroute(0, cut.occ.cells[1:2])
