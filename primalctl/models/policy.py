@@ -12,8 +12,9 @@ when a neighbour that has not come closer to its own goal for K steps would be c
 R > 1) when it stands on that agent's shortest path up to R moves ahead; ``give_way_stay_off`` S keeps an agent that
 gave way from stepping back into the cell it left for S steps; ``detour`` K (not in PRIMAL; 0: off; needs heuristic
 channels) gives an agent that has not come closer to its goal for K steps a shortest path around the agents on their
-goals that it sees, when its goal stays reachable within DETOUR_EXTRA more moves: its heuristic channels show the
-detour until it reaches its goal or makes no progress on it for 2K steps (docs/evaluation.md).
+goals in its way (on its shortest path, as far ahead as its view reaches), when its goal stays reachable within
+DETOUR_EXTRA more moves: its heuristic channels show the detour until it reaches its goal or makes no progress on it
+for 2K steps (docs/evaluation.md).
 """
 
 from __future__ import annotations
@@ -149,7 +150,8 @@ class ModelPolicy:
 
     def _reroute(self, env: MAPFEnv) -> None:
         """End detours that reached their goals or made no progress for 2K steps, and try one (every K steps)
-        for each agent stuck K steps: around the agents on their goals within its view."""
+        for each agent stuck K steps: around the agents on their goals on its shortest path, up to its view
+        radius moves ahead."""
         on_goal, k = env.on_goal, self.detour
         for i in np.flatnonzero(self._detouring & (on_goal | (self._since >= 2 * k))):
             env.reroute(int(i))
@@ -158,12 +160,17 @@ class ModelPolicy:
         tries = np.flatnonzero(~self._detouring & ~on_goal & (self._since >= k) & (self._since % k == 0))
         if not tries.size:
             return
-        pos, cells, homes = env.positions, env.occ.cells, np.flatnonzero(on_goal)
-        radius, dist = self.spec.view_size // 2, env.goal_distances()
-        for i in tries:
-            seen = homes[np.abs(pos[homes] - pos[i]).max(axis=1) <= radius]
+        cells, dist, who = env.occ.cells, env.goal_distances(), env.occ.occ.ravel()
+        offsets = action_offsets(env)[1:]
+        ahead, in_way = cells[tries], np.zeros((len(tries), self.spec.view_size // 2), dtype=np.int64)
+        for step in range(in_way.shape[1]):
+            ahead = _downhill(dist, tries, ahead, offsets)
+            occupant = who[ahead] - 1  # -1: nobody there
+            in_way[:, step] = np.where((occupant >= 0) & on_goal[occupant], ahead, -1)
+        for i, walls in zip(tries, in_way, strict=True):
+            walls = np.unique(walls[walls >= 0])  # the path stays on the goal once there
             limit = int(dist[i, cells[i]]) + DETOUR_EXTRA
-            if seen.size and env.reroute(int(i), cells[seen], limit=limit):
+            if walls.size and env.reroute(int(i), walls, limit=limit):
                 self._detouring[i] = True
                 self._restart(env, int(i))
 

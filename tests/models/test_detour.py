@@ -1,4 +1,4 @@
-"""``detour``: a stuck agent gets a shortest path around the agents on their goals that it sees (eval option)."""
+"""``detour``: a stuck agent gets a shortest path around the agents on their goals in its way (eval option)."""
 
 import numpy as np
 import pytest
@@ -59,6 +59,15 @@ def test_an_agent_stuck_k_steps_is_shown_the_way_around_the_agent_at_home():
     assert _b_distance(env) == 8 and env.goal_distances()[1, env.occ.cells[0]] == -1  # A's cell is a wall
     assert _b_heuristic(env, DOWN) and not _b_heuristic(env, RIGHT)  # what the network sees before this step
     assert "detouring after 3 steps stuck" in policy.name
+
+
+def test_agents_at_home_off_its_shortest_path_are_no_walls():
+    env, obs, info = _env("""\
+B...b
+.###.
+..A..""")
+    _steps(env, _policy(env, detour=2), obs, info, 4)
+    assert env.goal_distances()[1, env.occ.cells[0]] > 0  # A, seen but not in B's way, stays a free cell for B
 
 
 def test_a_detour_without_progress_for_2k_steps_ends_and_is_tried_again():
