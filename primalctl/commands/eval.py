@@ -100,7 +100,7 @@ def eval_cmd(
              "(0: off).")] = 0,
     detour: Annotated[int, typer.Option(
         help="Give an agent stuck this many steps (no closer to its goal) a shortest path around the agents on "
-             "their goals in its view, shown in its heuristic channels (not in PRIMAL; needs --heuristic or a "
+             "their goals in its way, shown in its heuristic channels (not in PRIMAL; needs --heuristic or a "
              "checkpoint with heuristic channels; 0: off; docs/evaluation.md).")] = 0,
     bf16: Annotated[bool, typer.Option(help="Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs).")]
     = False,

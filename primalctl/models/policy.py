@@ -162,11 +162,9 @@ class ModelPolicy:
             return
         cells, dist, who = env.occ.cells, env.goal_distances(), env.occ.occ.ravel()
         offsets = action_offsets(env)[1:]
-        ahead, in_way = cells[tries], np.zeros((len(tries), self.spec.view_size // 2), dtype=np.int64)
-        for step in range(in_way.shape[1]):
-            ahead = _downhill(dist, tries, ahead, offsets)
-            occupant = who[ahead] - 1  # -1: nobody there
-            in_way[:, step] = np.where((occupant >= 0) & on_goal[occupant], ahead, -1)
+        ahead = _path_ahead(dist, tries, cells[tries], offsets, self.spec.view_size // 2)
+        occupant = who[ahead] - 1  # -1: nobody there
+        in_way = np.where((occupant >= 0) & on_goal[occupant], ahead, -1)
         for i, walls in zip(tries, in_way, strict=True):
             walls = np.unique(walls[walls >= 0])  # the path stays on the goal once there
             limit = int(dist[i, cells[i]]) + DETOUR_EXTRA
@@ -203,11 +201,8 @@ class ModelPolicy:
             better = dist[stuck[:, None], beside] < here[stuck, None]  # (unreachable cells: -1, nobody there)
             out[occupant[(occupant >= 0) & better]] = True
             if self.give_way_reach > 1:  # along its shortest path (the first cell is a closer neighbour, above)
-                ahead = cells[stuck]
-                for _ in range(self.give_way_reach):
-                    ahead = _downhill(dist, stuck, ahead, offsets)
-                    occupant = who[ahead] - 1
-                    out[occupant[occupant >= 0]] = True
+                occupant = who[_path_ahead(dist, stuck, cells[stuck], offsets, self.give_way_reach)] - 1
+                out[occupant[occupant >= 0]] = True
         return out & env.on_goal
 
 
@@ -220,6 +215,16 @@ def _downhill(dist: np.ndarray, agents: np.ndarray, cells: np.ndarray, offsets: 
     k = d.argmin(axis=1)
     closer = d[np.arange(len(cells)), k] < dist[agents, cells]
     return np.where(closer, nb[np.arange(len(cells)), k], cells)
+
+
+def _path_ahead(dist: np.ndarray, agents: np.ndarray, cells: np.ndarray, offsets: np.ndarray,
+                steps: int) -> np.ndarray:
+    """(S, steps) the next ``steps`` cells on each agent's shortest path from ``cells`` (``_downhill`` repeated;
+    the goal repeats once reached)."""
+    out = np.empty((len(cells), steps), dtype=np.int64)
+    for step in range(steps):
+        cells = out[:, step] = _downhill(dist, agents, cells, offsets)
+    return out
 
 
 def episode_seed(seed: int, env: MAPFEnv) -> int:
