@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The learning check of docs/results.md: train for 30 minutes on one thread, then evaluate on 100 fresh
-# worlds (seed 12345). Usage: benchmarks/learning/run.sh 2|3 0|2 [OUT [VARIANT]]  (run from the repository root;
+# worlds (seed 12345) without the collision shield (--shield none: the network's own choices, PRIMAL's
+# protocol). Usage: benchmarks/learning/run.sh 2|3 0|2 [OUT [VARIANT]]  (run from the repository root;
 # VARIANT picks learn-<dim>d-pred<N>-VARIANT.yaml, e.g. benchmarks/learning/run.sh 2 0 runs/h heuristic)
 # PROCS=2 trains data-parallel under torchrun, one process per core (the whole 2-core machine for one run);
 # SEED=S sets the training seed.
@@ -13,4 +14,4 @@ launch=()
 OMP_NUM_THREADS=1 "${launch[@]}" primalctl train --config "$here/learn-${dim}d-pred${pred}${variant}.yaml" --out "$out" \
   --minutes 30 --device cpu ${SEED:+--seed "$SEED"}
 OMP_NUM_THREADS=1 primalctl eval --checkpoint "$out/checkpoint.pt" --dim "$dim" --pred-step "$pred" --size "$size" \
-  --density 0.1 --agents 4 --episodes 100 --seed 12345 --out "$out/eval"
+  --density 0.1 --agents 4 --episodes 100 --seed 12345 --shield none --out "$out/eval"

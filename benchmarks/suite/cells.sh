@@ -4,6 +4,7 @@
 # another cells.sh is running into the same OUT (so several can share the work: run it twice on two cores).
 # A cell whose run was killed stays claimed (OUT/<cell>.running): remove that folder to run it again.
 # Usage: benchmarks/suite/cells.sh OUT "SIDES" "DENSITIES" "TEAMS" [extra eval options, e.g. --pred-step 2]
+# EPISODES=K (default 20) and SEED=S (default 12345) choose the episodes per cell and the worlds.
 # Then: python benchmarks/suite/table.py OUT/*/results.json
 set -euo pipefail
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}  # one thread per runner: two runners at two threads each crawl
@@ -18,7 +19,7 @@ for n in $teams; do
       [ -f "$dir/results.json" ] && continue
       mkdir "$dir.running" 2>/dev/null || continue  # another cells.sh has this cell (mkdir is atomic)
       claimed="$dir.running"
-      primalctl eval --size "$side" --density "$d" --agents "$n" --episodes 20 --seed 12345 --out "$dir" "$@" \
+      primalctl eval --size "$side" --density "$d" --agents "$n" --episodes "${EPISODES:-20}" --seed "${SEED:-12345}" --out "$dir" "$@" \
         > /dev/null
       rmdir "$claimed"; claimed=""
       echo "done $dir"

@@ -18,7 +18,7 @@ from primalctl.config import load_config
 from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
 from primalctl.core.shield import PibtShield
-from primalctl.evaluation.policy import DistanceGuided
+from primalctl.evaluation.shielded import DistanceGuided
 from primalctl.models.checkpoint import spec_of
 from primalctl.models.config import ModelConfig, TrainConfig
 from primalctl.models.network import build_network, count_parameters

@@ -58,21 +58,25 @@ def _opt(help: str, panel: str, *names: str) -> typer.models.OptionInfo:
 def eval_cmd(
     policy: Annotated[str, _opt("'model' (a trained network), 'pibt' (PIBT: shortest-path preferences under the "
                                 "shield, no network) or 'shortest-path' (greedy steps, no shield).", POLICY)] = "model",
-    checkpoint: Annotated[Path | None, _opt("Checkpoint of a `train` run (default: the shipped model for --dim, "
-                                            "--pred-step and --heuristic).", POLICY)] = None,
+    checkpoint: Annotated[Path | None, _opt("Checkpoint of a `train` run. \\[default: the shipped model for --dim, "
+                                            "--pred-step and --heuristic]", POLICY)] = None,
     dim: Annotated[int, _opt("World dimension: 2 or 3.", WORLDS)] = 2,
     pred_step: Annotated[int, _opt("PRIMALc prediction steps of the model (0: PRIMAL).", POLICY)] = 0,
-    heuristic: Annotated[bool, _opt("The shipped model trained with heuristic channels (not in PRIMAL) instead of "
-                                    "PRIMAL's observation; with --checkpoint, insist that it observes them.",
-                                    POLICY)] = False,
+    heuristic: Annotated[bool | None, _opt("The shipped model trained with heuristic channels (not in PRIMAL), or "
+                                           "with --no-heuristic the one with PRIMAL's own observation; with "
+                                           "--checkpoint, --heuristic insists that it observes them. \\[default: "
+                                           "heuristic in 2D; 3D ships PRIMAL's observation only]", POLICY,
+                                           "--heuristic/--no-heuristic")] = None,
     shield: Annotated[str | None, _opt("How preferences become moves: 'pibt' (the collision shield, one step at a "
                                        "time), 'lacam' (a LaCAM search over whole plans with the same shield), or "
                                        "'none' (each agent's first choice, refused moves stay: PRIMAL's protocol). "
-                                       "\\[default: pibt; none for shortest-path]", INFERENCE)] = None,
+                                       "\\[default: lacam; none for shortest-path]", INFERENCE)] = None,
     lacam_nodes: Annotated[int | None, _opt("With --shield lacam: configurations the search may generate per "
-                                            "episode. \\[default: 5000]", INFERENCE)] = None,
-    sample: Annotated[bool, _opt("Draw each agent's preference order from the policy instead of ranking by "
-                                 "probability.", INFERENCE)] = False,
+                                            "episode (one network evaluation each). \\[default: 2000]",
+                                            INFERENCE)] = None,
+    sample: Annotated[bool | None, _opt("--sample draws each agent's preference order from the policy; --greedy "
+                                        "ranks by probability. \\[default: --sample under a shield, --greedy "
+                                        "with --shield none]", INFERENCE, "--sample/--greedy")] = None,
     temperature: Annotated[float, _opt("With --sample: draw from softmax(logits / T); below 1 is closer to greedy.",
                                        INFERENCE)] = 1.0,
     collision_system: Annotated[str, _opt("Who gets a cell that several agents move into, for moves the shield did "
@@ -105,9 +109,13 @@ def eval_cmd(
 ) -> None:
     """Evaluate a policy: success, episode length, sum of costs and more per cell of worlds.
 
+    The defaults are the recommended inference: the shipped 2D model with heuristic channels (3D: the shipped
+    3D model), its preferences sampled, under the LaCAM shield (docs/evaluation.md; figures in docs/results.md).
+    `--shield none --greedy` is PRIMAL's own test protocol; `--policy pibt` the same shield without a network.
+
     Writes a table, DIR/results.json (a list of cells), results.csv, episodes.csv and plots (success.png,
-    episode_length.png); PRIMAL's published success appears beside the cells it covers. Each finished cell
-    is kept in DIR/.partial until the end: rerun a killed evaluation with the same command to resume it.
+    episode_length.png); PRIMAL's published success appears beside the cells it covers. Each finished cell is
+    kept in DIR/.partial until the end: rerun a killed evaluation with the same command to resume it.
     """
     from primalctl.core.collision import COLLISION_SYSTEMS
     from primalctl.evaluation.baseline import BaselineSpec

@@ -186,9 +186,9 @@ class MAPFEnv(gym.Env):
             _native.goal_distances(self.grid.blocked, self.grid.pad, self.goal_cells, self._goal_dist)
         return self._goal_dist
 
-    def place(self, cells: np.ndarray) -> None:
+    def place(self, cells: np.ndarray, observe: bool = True) -> None:
         """Move every agent to the flat padded ``cells`` (N,) at once, outside the dynamics (no step, no reward),
-        and observe there: how a search looks at configurations (``core.lacam``)."""
+        and observe there (unless ``observe`` is False): how a search looks at configurations (``core.lacam``)."""
         cells = np.asarray(cells, dtype=np.int64)
         if cells.shape != self.occ.cells.shape or len(np.unique(cells)) != len(cells):
             raise ValueError("place() takes one distinct cell per agent")
@@ -196,7 +196,8 @@ class MAPFEnv(gym.Env):
             raise ValueError("place() was given a blocked cell")
         self.occ.place(cells)
         np.copyto(self.prev_cells, cells)
-        self._observe()
+        if observe:
+            self._observe()
 
     @property
     def on_goal(self) -> np.ndarray:

@@ -439,3 +439,12 @@ def shipped_map_path(name: str) -> Path:
             return folder / file_name
     available = ", ".join(shipped_maps()) or "none"
     raise MapFormatError(f"no shipped map named '{name}'; shipped maps: {available}")
+
+
+def map_file(path: str | Path) -> Path:
+    """A map's file: ``path`` itself, or the shipped map of that name when no such file exists and the name
+    has no suffix (``"warehouse-48x32"``)."""
+    path = Path(path)
+    if not path.exists() and not path.suffix:
+        return shipped_map_path(str(path))
+    return path

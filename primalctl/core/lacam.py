@@ -28,6 +28,8 @@ import numpy as np
 from primalctl.core.env import MAPFEnv
 from primalctl.core.shield import PibtShield, constrained_actions, next_priority
 
+STEPS_PER_NODE = 10  # search steps allowed per configuration of the budget (most steps generate none)
+
 
 @dataclass(eq=False)
 class _Node:
@@ -50,7 +52,7 @@ class SearchResult:
 
     cells: np.ndarray
     solved: bool
-    nodes: int  # configurations generated (policy evaluations)
+    nodes: int  # configurations generated (each one policy evaluation)
 
 
 class _Search:
@@ -64,7 +66,10 @@ class _Search:
 
     def node(self, cells: np.ndarray, parent: _Node | None) -> _Node:
         """A configuration seen by the policy, its memory carried on from the parent's."""
-        self.env.place(cells)
+        if getattr(self.ranker, "observes", True):
+            self.env.place(cells)
+        else:  # a ranker that needs only who stands where (``DistanceRanker``)
+            self.env.occ.place(cells)
         if hasattr(self.ranker, "recall"):
             self.ranker.recall(parent.memory if parent else self.initial)
         prefs = np.asarray(self.ranker.preferences(self.env, None, None), dtype=np.int64)
@@ -87,7 +92,7 @@ class _Search:
         fixed = np.full(n, -1, dtype=np.int64)
         for agent, cell in constraint:
             fixed[agent] = cell
-        self.env.place(top.cells)
+        self.env.occ.place(top.cells)  # the shield needs only who stands where
         actions, valid = constrained_actions(self.env, top.prefs, top.order, fixed)
         return top.cells + self.offsets[actions] if valid else None
 
@@ -95,8 +100,8 @@ class _Search:
         start = self.env.occ.cells.copy()
         root = self.node(start, None)
         explored = {start.tobytes(): root}
-        stack, best, generated, found = [root], root, 1, None
-        while stack and generated < max_nodes:
+        stack, best, generated, found, tried = [root], root, 1, None, 0
+        while stack and generated < max_nodes and tried < STEPS_PER_NODE * max_nodes:
             top = stack[-1]
             if (top.cells == self.goals).all():
                 found = top
@@ -105,6 +110,7 @@ class _Search:
                 stack.pop()
                 continue
             cells = self.successor(top)
+            tried += 1
             if cells is None:
                 continue
             known = explored.get(cells.tobytes())
@@ -126,7 +132,8 @@ class _Search:
 
 def lacam(env: MAPFEnv, ranker: Any, shield: PibtShield, max_nodes: int, max_depth: int) -> SearchResult:
     """Search from where ``env``'s agents stand for a plan that brings every agent to its goal in at most
-    ``max_depth`` steps, generating at most ``max_nodes`` configurations (each ranked by ``ranker``); ``shield``
-    (already reset on the episode) gives PIBT's starting priorities. Without a solution, returns the path to the
+    ``max_depth`` steps, generating at most ``max_nodes`` configurations (each ranked by ``ranker``) in at most
+    ``STEPS_PER_NODE`` times as many search steps (each tries one successor with the shield); ``shield`` (already
+    reset on the episode) gives PIBT's starting priorities. Without a solution, returns the path to the
     configuration with the most agents on their goals. ``env`` stands at the start again afterwards."""
     return _Search(env, ranker, shield, max_depth).run(max_nodes)

@@ -57,9 +57,7 @@ class GenSummary:
 def _map_source(spec: GenSpec) -> Callable[[np.random.Generator, int], World]:
     from primalctl.core import formats
 
-    path = Path(spec.map_path or "")
-    if not path.exists() and not path.suffix:  # a shipped map by name, e.g. "warehouse-48x32"
-        path = formats.shipped_map_path(str(path))
+    path = formats.map_file(spec.map_path or "")  # a file, or a shipped map by name, e.g. "warehouse-48x32"
     obstacles = formats.read_obstacles(path)
     name = path.stem
     if spec.scen_path:

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from primalctl.core import formats
 from primalctl.core.dataset import Dataset
 from primalctl.core.formats import load_world_from_files
 from primalctl.core.generators import random_world
@@ -82,6 +83,7 @@ def generated_cell(dim: int, size: int, density: float, agents: int, episodes: i
 def map_cell(map_file: Path, scen: Path | None, agents: int, episodes: int, seed: int,
              max_steps: int | None = None) -> CellWorlds:
     """A map's cell: one scenario world (``episodes`` ignored), or ``episodes`` random placements."""
+    map_file = formats.map_file(map_file)  # or a shipped map by name
     count = 1 if scen is not None else episodes
     worlds = [load_world_from_files(map_file, scen, agents=agents, rng=np.random.default_rng([seed, k]))
               for k in range(count)]

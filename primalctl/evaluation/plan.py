@@ -22,7 +22,8 @@ def plan_outputs(out: Path, save_paths: Path | None, animate: int, workers: int)
     out.mkdir(parents=True, exist_ok=True)
 
 
-LACAM_NODES = 5000  # configurations a LaCAM search may generate per episode, unless --lacam-nodes says otherwise
+LACAM_NODES = 2000  # configurations a LaCAM search may generate per episode, unless --lacam-nodes says otherwise
+DEFAULT_SHIELD = "lacam"  # for the model and PIBT (docs/results.md: why)
 
 
 def _check_shield(kind: str, shield: str | None, lacam_nodes: int | None) -> tuple[str, int]:
@@ -37,7 +38,7 @@ def _check_shield(kind: str, shield: str | None, lacam_nodes: int | None) -> tup
     if kind == "pibt" and shield == "none":
         raise EvaluationError("--policy pibt is shortest-path preferences under the shield; without one it is "
                               "--policy shortest-path")
-    shield = shield or ("none" if kind == "shortest-path" else "pibt")
+    shield = shield or ("none" if kind == "shortest-path" else DEFAULT_SHIELD)
     if lacam_nodes is not None and shield != "lacam":
         raise EvaluationError("--lacam-nodes sets the budget of --shield lacam; add --shield lacam")
     if lacam_nodes is not None and lacam_nodes < 1:
@@ -46,24 +47,31 @@ def _check_shield(kind: str, shield: str | None, lacam_nodes: int | None) -> tup
 
 
 def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred_step: int, device: str,
-               sample: bool, bf16: bool = False, heuristic: bool = False, temperature: float = 1.0,
-               shield: str | None = None, lacam_nodes: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
-    """The policy's factory (for worker processes) and the policy built once here (fails fast). ``shield`` None:
-    the PIBT shield for the model and PIBT, none for the shortest-path baseline."""
+               sample: bool | None = None, bf16: bool = False, heuristic: bool | None = None,
+               temperature: float = 1.0, shield: str | None = None,
+               lacam_nodes: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
+    """The policy's factory (for worker processes) and the policy built once here (fails fast). None takes the
+    default: ``shield`` LaCAM for the model and PIBT, none for the shortest-path baseline; ``heuristic`` the shipped
+    2D model with heuristic channels (there is none in 3D; with ``checkpoint``: whatever it observes); ``sample``
+    on under a shield (the network's draws break PIBT's ties at random, as PIBT's own order does), off without."""
     dims = sorted({cw.cell.dim for cw in cells})
     if len(dims) > 1:
         raise EvaluationError("the worlds mix 2D and 3D; evaluate one dimension at a time")
     if pred_step < 0:
         raise EvaluationError(f"--pred-step {pred_step} must be 0 (PRIMAL) or more (PRIMALc)")
-    for flag, value in (("--checkpoint", checkpoint is not None), ("--heuristic", heuristic)):
+    for flag, value in (("--checkpoint", checkpoint is not None), ("--heuristic", heuristic),
+                        ("--sample", sample), ("--temperature", temperature != 1.0)):
         if kind != "model" and value:
             raise EvaluationError(f"{flag} is for --policy model, not {kind}")
     if not temperature > 0:
         raise EvaluationError(f"--temperature {temperature} must be above 0 (1: the policy's own probabilities)")
-    if temperature != 1.0 and not sample:
-        raise EvaluationError(f"--temperature {temperature:g} scales sampled actions; add --sample "
-                              "(greedy actions have no temperature)")
     shield, lacam_nodes = _check_shield(kind, shield, lacam_nodes)
+    model = kind == "model"
+    sample = model and (shield != "none" if sample is None else sample)
+    heuristic = model and (dims[0] == 2 and checkpoint is None if heuristic is None else heuristic)
+    if temperature != 1.0 and not sample:
+        raise EvaluationError(f"--temperature {temperature:g} scales sampled preferences; drop --greedy "
+                              "(greedy ranks have no temperature)")
     factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dims[0],
                              pred_step=pred_step, device=device, sample=sample, bf16=bf16, heuristic=heuristic,
                              temperature=temperature, shield=shield, lacam_nodes=lacam_nodes)

@@ -22,11 +22,10 @@ import numpy as np
 from primalctl.core.baselines import ShortestPathPolicy
 from primalctl.core.env import MAPFEnv
 from primalctl.core.grid import action_deltas
-from primalctl.core.lacam import lacam
-from primalctl.core.shield import PibtShield, distance_first, distance_preferences, episode_seed
 from primalctl.core.world import World
 from primalctl.errors import PrimalError
 from primalctl.evaluation.errors import EvaluationError
+from primalctl.evaluation.shielded import DistanceGuided, DistanceRanker, shielded
 from primalctl.shipped import shipped_model_path
 
 
@@ -57,111 +56,6 @@ class ShortestPathBaseline:
     def act(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
         assert self._greedy is not None, "call reset(env) first"
         return self._greedy(env.positions, info["valid_actions"])
-
-
-@runtime_checkable
-class RankingPolicy(Protocol):
-    """Preferences for a whole team per call: (N, A) actions per agent, most preferred first."""
-
-    name: str
-
-    def reset(self, env: MAPFEnv) -> None:
-        """Start a new episode on ``env`` (already reset on its world)."""
-
-    def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        """(N, A) each agent's actions in its order of preference, given the last step's observation."""
-
-
-class Shielded:
-    """A ranking policy whose preferences the PIBT collision shield turns into moves (``core.shield``).
-
-    Its moves are valid under the collision model by construction and include following and pushing, which the
-    observation's stricter valid-action mask forbids, so the runner does not replace any (``replace_invalid``).
-    """
-
-    replace_invalid = False
-
-    def __init__(self, ranker: RankingPolicy, seed: int = 0, name: str | None = None) -> None:
-        self.ranker = ranker
-        self.shield = PibtShield(seed)
-        self.name = name or f"{ranker.name}, PIBT shield"
-        if hasattr(ranker, "env_kwargs"):
-            self.env_kwargs = ranker.env_kwargs
-
-    def reset(self, env: MAPFEnv) -> None:
-        self.ranker.reset(env)
-        self.shield.reset(env)
-
-    def act(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        return self.shield(env, self.ranker.preferences(env, obs, info))
-
-
-class Searched:
-    """A ranking policy planning with LaCAM (``core.lacam``): at its first step of an episode it searches for a plan
-    that brings the whole team home within the step limit (at most ``max_nodes`` configurations, each ranked by the
-    policy), then follows it (without a solution, its best partial plan, then it stays). The search's time counts
-    in the first step's time."""
-
-    replace_invalid = False
-
-    def __init__(self, ranker: RankingPolicy, max_nodes: int, seed: int = 0, name: str | None = None) -> None:
-        self.ranker = ranker
-        self.max_nodes = max_nodes
-        self.shield = PibtShield(seed)
-        self.name = name or f"{ranker.name}, LaCAM"
-        self.plan: np.ndarray | None = None
-        self.nodes = 0
-        if hasattr(ranker, "env_kwargs"):
-            self.env_kwargs = ranker.env_kwargs
-
-    def reset(self, env: MAPFEnv) -> None:
-        self.ranker.reset(env)
-        self.shield.reset(env)
-        self.plan = None
-
-    def act(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        if self.plan is None:
-            found = lacam(env, self.ranker, self.shield, self.max_nodes, env.config.max_steps - env.steps)
-            self.plan, self.nodes, self._start = found.cells, found.nodes, env.steps
-        t = env.steps - self._start
-        if t + 1 >= len(self.plan):
-            return np.zeros(env.config.num_agents, dtype=np.int64)
-        step = self.plan[t + 1] - self.plan[t]
-        return np.argmax(step[:, None] == env.grid.action_offsets()[None, :], axis=1)
-
-
-class DistanceGuided:
-    """A ranking policy's preferences re-ordered distance first (``core.shield.distance_first``): the policy
-    breaks the ties of PIBT's shortest-path order."""
-
-    def __init__(self, ranker: RankingPolicy) -> None:
-        self.ranker = ranker
-        self.name = ranker.name
-        for attr in ("env_kwargs", "memory", "recall"):
-            if hasattr(ranker, attr):
-                setattr(self, attr, getattr(ranker, attr))
-
-    def reset(self, env: MAPFEnv) -> None:
-        self.ranker.reset(env)
-
-    def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        return distance_first(env, self.ranker.preferences(env, obs, info))
-
-
-class DistanceRanker:
-    """Moves ranked by the distance to the own goal, ties at random (seeded per episode): PIBT's own order."""
-
-    name = "shortest-path preferences"
-
-    def __init__(self, seed: int = 0) -> None:
-        self.seed = seed
-        self._rng = np.random.default_rng(seed)
-
-    def reset(self, env: MAPFEnv) -> None:
-        self._rng = np.random.default_rng(episode_seed(self.seed + 1, env))
-
-    def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        return distance_preferences(env, self._rng)
 
 
 def world_key(world: World) -> str:
@@ -241,14 +135,7 @@ def shortest_path_policy() -> BatchPolicy:
     return ShortestPathBaseline()
 
 
-def shielded(ranker: RankingPolicy, shield: str, lacam_nodes: int, name: str | None = None) -> BatchPolicy:
-    """``ranker`` under ``shield``: 'pibt' (one step at a time) or 'lacam' (a search over whole plans)."""
-    if shield == "lacam":
-        return Searched(ranker, lacam_nodes, name=name and f"{name}, LaCAM")
-    return Shielded(ranker, name=name and f"{name}, PIBT shield")
-
-
-def pibt_policy(shield: str = "pibt", lacam_nodes: int = 0) -> BatchPolicy:
+def pibt_policy(shield: str = "lacam", lacam_nodes: int = 2000) -> BatchPolicy:
     """PIBT: shortest-path preferences under the collision shield, no network (LaCAM with them: 'lacam')."""
     return shielded(DistanceRanker(), shield, lacam_nodes, "PIBT (shortest-path preferences)")
 
@@ -258,7 +145,7 @@ def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
 
 
 def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool,
-                 bf16: bool = False, heuristic: bool = False, temperature: float = 1.0, shield: str = "pibt",
+                 bf16: bool = False, heuristic: bool = False, temperature: float = 1.0, shield: str = "lacam",
                  lacam_nodes: int = 0) -> BatchPolicy:
     """The trained model (``primalctl.models.policy.load_policy``; checkpoint None: the shipped one, ``heuristic``:
     the one with heuristic channels) under ``shield``: 'pibt' or 'lacam' (its preferences, distance first:

@@ -48,11 +48,12 @@ class Encoder(nn.Module):
                 side //= 2
         layers += [conv(channels, cfg.size("features"), side), nn.ReLU(), nn.Flatten()]
         self.net = nn.Sequential(*layers)
+        self.memory_format = torch.contiguous_format  # ``PrimalNet.for_inference`` switches it to channels last
 
     def forward(self, view: torch.Tensor) -> torch.Tensor:
         if self.centre:
             view = torch.cat([view, self.marker.to(view.dtype).expand(view.shape[0], *self.marker.shape[1:])], 1)
-        return self.net(view)
+        return self.net(view.contiguous(memory_format=self.memory_format))
 
 
 class PrimalNet(nn.Module):
@@ -76,6 +77,15 @@ class PrimalNet(nn.Module):
         self.policy = nn.Linear(lstm, spec.num_actions)
         self.value = nn.Linear(lstm, 1)
         self.block = nn.Linear(lstm, 1)
+
+    def for_inference(self) -> PrimalNet:
+        """Evaluation mode with the convolutions in channels-last layout, which oneDNN runs faster on CPUs for
+        these small channel counts (1024 agents, 2D: 125 against 203 ms per forward on one thread; logits
+        differ from the default layout by float rounding, about 1e-5). In place; returns the network."""
+        layout = torch.channels_last if self.spec.dim == 2 else torch.channels_last_3d
+        self.encoder.to(memory_format=layout)
+        self.encoder.memory_format = layout
+        return self.eval()
 
     def initial_state(self, batch: int, device: torch.device | str = "cpu") -> tuple[torch.Tensor, torch.Tensor]:
         size = self.cfg.size("lstm")

@@ -35,7 +35,7 @@ class ModelPolicy:
                  source: str = "", seed: int = 0, bf16: bool = False, temperature: float = 1.0) -> None:
         if not temperature > 0:
             raise ConfigError(f"temperature {temperature} must be above 0 (1: the policy's own probabilities)")
-        self.net = net.to(device).eval()
+        self.net = net.to(device).for_inference()
         self.cfg = cfg
         self.spec: ObservationSpec = net.spec
         self.sample = sample

@@ -134,11 +134,14 @@ def test_two_workers_give_the_same_results(tmp_path):
     (["--agents", 4, "--size", 6, "--baseline", "cbs"], "baseline 'cbs'"),
     (["--agents", 4, "--size", 6, "--workers", 0], "--workers 0"),
     (["--agents", 4, "--size", 6, "--collision-system", "first"], "--collision-system 'first' is not one of"),
-    (["--agents", 4, "--size", 6, "--temperature", 0.5], "--temperature 0.5 scales sampled actions; add --sample"),
-    (["--agents", 4, "--size", 6, "--sample", "--temperature", 0], "--temperature 0.0 must be above 0"),
+    (["--agents", 4, "--size", 6, "--temperature", 0.5], "--temperature is for --policy model, not shortest-path"),
+    (["--agents", 4, "--size", 6, "--policy", "model", "--greedy", "--temperature", 0.5],
+     "--temperature 0.5 scales sampled preferences; drop --greedy"),
+    (["--agents", 4, "--size", 6, "--policy", "model", "--temperature", 0], "--temperature 0.0 must be above 0"),
     (["--agents", 4, "--size", 6, "--shield", "freeze"], "--shield 'freeze' is not one of pibt, lacam, none"),
     (["--agents", 4, "--size", 6, "--shield", "pibt"], "--policy shortest-path acts without a shield"),
-    (["--agents", 4, "--size", 6, "--policy", "pibt", "--lacam-nodes", 10], "--lacam-nodes sets the budget of"),
+    (["--agents", 4, "--size", 6, "--policy", "pibt", "--shield", "pibt", "--lacam-nodes", 10],
+     "--lacam-nodes sets the budget of"),
     (["--agents", 4, "--size", 6, "--policy", "pibt", "--shield", "lacam", "--lacam-nodes", 0], "--lacam-nodes 0"),
     (["--agents", 4, "--size", 6, "--policy", "pibt", "--shield", "none"], "--policy pibt is shortest-path"),
 ])
@@ -161,26 +164,26 @@ def test_default_model_without_a_shipped_one_is_a_one_line_error(tmp_path):
     one_line_error(res, "ships no model for 3D with pred_step 3")
 
 
-@pytest.mark.parametrize(("dim", "extra"), [("2", []), ("3", []), ("2", ["--heuristic"])])
+@pytest.mark.parametrize(("dim", "extra"), [("2", ["--no-heuristic"]), ("3", []), ("2", [])])
 @pytest.mark.parametrize("pred", ["0", "2"])
 def test_shipped_models_run_by_default(tmp_path, dim, pred, extra):
     res = runner.invoke(app, ["eval", "--dim", dim, "--pred-step", pred, "--agents", "3", "--size", "8",
                               "--episodes", "2", *extra, "--out", str(tmp_path / "e")])
     assert res.exit_code == 0, res.output
     cell = json.loads((tmp_path / "e" / "results.json").read_text())[0]
-    assert ("heuristic channels" in cell["policy"]) == bool(extra), cell["policy"]
+    assert ("heuristic channels" in cell["policy"]) == (dim == "2" and not extra), cell["policy"]
 
 
 def test_sampled_policy_says_so_in_its_name(tmp_path):
     names = {}
-    for extra in ([], ["--sample"], ["--sample", "--temperature", "0.5"]):
+    for extra in (["--greedy"], [], ["--temperature", "0.5"]):
         out = tmp_path / str(len(extra))
         res = runner.invoke(app, ["eval", "--agents", "3", "--size", "8", "--episodes", "2", *extra, "--out", str(out)])
         assert res.exit_code == 0, res.output
         names[len(extra)] = json.loads((out / "results.json").read_text())[0]["policy"]
-    assert names == {0: "PRIMAL (primal-2d-pred0.pt), PIBT shield",
-                     1: "PRIMAL (primal-2d-pred0.pt, sampled), PIBT shield",
-                     3: "PRIMAL (primal-2d-pred0.pt, sampled at temperature 0.5), PIBT shield"}
+    model = "PRIMAL + heuristic channels (primal-2d-pred0-heuristic.pt"
+    assert names == {1: f"{model}), LaCAM", 0: f"{model}, sampled), LaCAM",
+                     2: f"{model}, sampled at temperature 0.5), LaCAM"}
 
 
 def test_heuristic_flag_names_its_shipped_file_and_refuses_checkpoints_without_the_channels(tmp_path):
@@ -213,7 +216,7 @@ class FakeModels:
         self.calls, self.fail = [], fail
 
     def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic, temperature):
-        from primalctl.evaluation.policy import DistanceRanker
+        from primalctl.evaluation.shielded import DistanceRanker
 
         self.calls.append((checkpoint, dim, pred_step, device, sample, bf16, heuristic, temperature))
         if self.fail:
@@ -222,9 +225,10 @@ class FakeModels:
 
         class Checked(DistanceRanker):
             name = "fake-model"
+            observes = True  # reads the observation (LaCAM observes each configuration, passes no obs)
 
             def preferences(self, env, obs, info):
-                models.channels = obs["view"].shape[1]
+                models.channels = env.observer.view.shape[1]
                 return super().preferences(env, obs, info)
 
         return Checked()
@@ -251,13 +255,13 @@ def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, mon
     ok(res)
     assert fake.calls == [(ckpt, 2, 2, "cpu", True, True, False, 0.5)]
     assert fake.channels == 4 + 2
-    assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model, PIBT shield"
+    assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model, LaCAM"
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--dim", "3",
                            "--out", str(tmp_path / "m3")]))
-    assert fake.calls[-1] == (None, 3, 0, "auto", False, False, False, 1.0)
+    assert fake.calls[-1] == (None, 3, 0, "auto", True, False, False, 1.0)  # sampled under the shield by default
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--heuristic",
                            "--out", str(tmp_path / "mh")]))
-    assert fake.calls[-1] == (None, 2, 0, "auto", False, False, True, 1.0)
+    assert fake.calls[-1] == (None, 2, 0, "auto", True, False, True, 1.0)
 
 
 def test_unreadable_checkpoint_is_one_line_naming_it(tmp_path, monkeypatch):
@@ -278,3 +282,28 @@ def test_collision_system_is_applied_and_reported(tmp_path):
         assert rows[system]["collision_system"] == system
     # 24 shortest-path agents on 8x8 contest cells all the time; letting one of them through refuses fewer
     assert rows["priority"]["collisions_per_agent_step"] < rows["block_both"]["collisions_per_agent_step"]
+
+
+@pytest.mark.parametrize("policy, shield, workers", [("pibt", "lacam", "2"), ("model", "pibt", "1")])
+def test_the_shield_works_with_workers_paths_animations_the_baseline_maps_and_datasets(tmp_path, policy, shield,
+                                                                                      workers):
+    """Under each shield: on a shipped map, with workers, the ODrM* baseline, saved paths and an animation; then on
+    a dataset's worlds; no move is ever refused, and the saved paths pass the independent validator."""
+    from primalctl.core.paths import validate_paths
+    from primalctl.core.pathsfile import count_episodes, read_episode
+
+    out, paths = tmp_path / "map", tmp_path / "paths.h5"
+    ok(runner.invoke(app, ["eval", "--policy", policy, "--shield", shield, "--map", "maze-33x33", "--agents", "8",
+                           "--episodes", "2", "--workers", workers, "--baseline", "odrm", "--animate", "1",
+                           "--save-paths", str(paths), "--out", str(out)]))
+    cell = json.loads((out / "results.json").read_text())[0]
+    assert cell["policy"].endswith("LaCAM" if shield == "lacam" else "PIBT shield"), cell["policy"]
+    assert cell["collisions_per_agent_step"] == 0 and cell["baseline_success_rate"] is not None
+    assert (out / "animation.gif").exists() and count_episodes(paths) == 2
+    episode = read_episode(paths, 1)
+    assert validate_paths(episode.world, episode.paths, require_goals=False).valid
+    data = tmp_path / "w.h5"
+    ok(runner.invoke(app, ["gen-maps", "--size", "8", "--agents", "6", "--count", "2", "--out", str(data)]))
+    ok(runner.invoke(app, ["eval", "--policy", policy, "--shield", shield, "--data", str(data),
+                           "--out", str(tmp_path / "d")]))
+    assert json.loads((tmp_path / "d" / "results.json").read_text())[0]["episodes"] == 2

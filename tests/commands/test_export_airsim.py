@@ -59,6 +59,32 @@ def test_flies_through_the_stand_in_simulator(tmp_path):
     assert sim.named("land")
 
 
+@pytest.mark.parametrize("policy", [["--policy", "pibt"], ["--pred-step", "2"], ["--shield", "lacam"]])
+def test_a_shielded_3d_episode_is_valid_exports_and_flies(tmp_path, policy):
+    """eval (the shipped 3D model or PIBT, under the shield) -> --save-paths -> the independent path validator ->
+    export-airsim --episode -> --fly through the stand-in simulator."""
+    from primalctl.core.paths import validate_paths
+    from primalctl.core.pathsfile import read_episode
+    from tests.airsim.fake_airsim import FakeAirSim
+
+    pf = tmp_path / "paths.h5"
+    res = runner.invoke(app, ["eval", "--dim", "3", "--size", "6", "--density", "0.1", "--agents", "8", "--episodes",
+                              "2", *policy, "--save-paths", str(pf), "--out", str(tmp_path / "e")])
+    assert res.exit_code == 0, res.output
+    cell = json.loads((tmp_path / "e" / "results.json").read_text())[0]
+    assert cell["collisions_per_agent_step"] == 0  # the shield's moves are never refused
+    for k in range(2):
+        episode = read_episode(pf, k)
+        report = validate_paths(episode.world, episode.paths, require_goals=False)
+        assert report.valid, str(report)
+    names = [f"Drone{i}" for i in range(1, 9)]
+    with FakeAirSim(names) as sim:
+        res = runner.invoke(app, ["export-airsim", str(pf), "--episode", "1", "--out", str(tmp_path / "a"),
+                                  "--velocity", "20", "--fly", "--host", "127.0.0.1", "--port", str(sim.port)])
+    assert res.exit_code == 0, res.output
+    assert "flight finished" in res.output
+
+
 def test_unreachable_simulator_is_one_line(tmp_path):
     world, paths = lanes_3d()
     pf = write_episodes(tmp_path / "paths.h5", [(world, paths, {})])

@@ -378,3 +378,15 @@ def _bfs(free, goal):
     return dist
 
 
+
+
+def test_gymnasium_make_works_after_importing_the_package_alone():
+    """A fresh interpreter: `import primalctl` registers the environment, as environment packages do."""
+    import subprocess
+    import sys
+
+    code = ("import gymnasium, primalctl; env = gymnasium.make('primalctl/MAPF-v0', num_agents=3, size=6); "
+            "obs, info = env.reset(seed=0); print(obs['view'].shape)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "(3, 4, 11, 11)"

@@ -9,7 +9,7 @@ from primalctl.core.lacam import lacam
 from primalctl.core.paths import validate_paths
 from primalctl.core.shield import PibtShield, constrained_actions, distance_first, distance_preferences
 from primalctl.core.world import World
-from primalctl.evaluation.policy import DistanceRanker
+from primalctl.evaluation.shielded import DistanceRanker
 
 STAY, DOWN, UP, RIGHT, LEFT = range(5)
 
@@ -60,9 +60,8 @@ def test_lacam_solves_what_pibt_does_not():
     assert not pibt_solves(KNOT, 200)
     env, found = search(KNOT)
     assert found.solved
-    paths = env.grid.positions(found.cells)
-    validate_paths(KNOT, paths)
-    np.testing.assert_array_equal(paths[-1], KNOT.goals)
+    report = validate_paths(KNOT, env.grid.positions(found.cells))
+    assert report.valid and report.reached, str(report)
 
 
 @pytest.mark.parametrize("dim, size, density, agents", [(2, 8, 0.2, 12), (2, 10, 0.3, 10), (3, 4, 0.1, 8)])
@@ -70,16 +69,14 @@ def test_plans_are_valid_under_the_collision_model(dim, size, density, agents):
     for k in range(4):
         world = random_world(np.random.default_rng([dim, k]), dim, size, density, agents)
         env, found = search(world, max_nodes=3000)
-        paths = env.grid.positions(found.cells)
-        validate_paths(world, paths)  # raises on a shared cell, a swap, a rotation, a jump or a wall
-        np.testing.assert_array_equal(paths[0], world.starts)
-        if found.solved:
-            np.testing.assert_array_equal(paths[-1], world.goals)
+        # a shared cell, a swap, a rotation, a jump, a wall or a wrong start: invalid
+        report = validate_paths(world, env.grid.positions(found.cells), require_goals=found.solved)
+        assert report.valid and report.reached == found.solved, str(report)
 
 
 def test_the_budget_and_the_step_limit_are_kept():
     _, found = search(KNOT, max_nodes=3)
-    assert not found.solved and found.nodes <= 3
+    assert not found.solved and found.nodes <= 1 + 3  # the start, and at most one configuration per step
     _, found = search(KNOT, max_depth=5)  # agent 0 alone needs 6 steps
     assert not found.solved and len(found.cells) - 1 <= 5
 

@@ -1,0 +1,132 @@
+"""Ranking policies and the mechanisms that turn their preferences into moves (docs/evaluation.md).
+
+A ``RankingPolicy`` gives every agent's actions in its order of preference. ``Shielded`` turns them into one
+collision-free joint move per step with the PIBT shield (``core.shield``); ``Searched`` plans a whole episode with
+LaCAM over the same shield (``core.lacam``); ``DistanceGuided`` re-orders a policy's ranks distance first, so that
+the policy breaks the ties of PIBT's shortest-path order; ``DistanceRanker`` is PIBT's own order.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from primalctl.core.env import MAPFEnv
+from primalctl.core.lacam import lacam
+from primalctl.core.shield import PibtShield, distance_first, distance_preferences, episode_seed
+
+
+@runtime_checkable
+class RankingPolicy(Protocol):
+    """Preferences for a whole team per call: (N, A) actions per agent, most preferred first."""
+
+    name: str
+
+    def reset(self, env: MAPFEnv) -> None:
+        """Start a new episode on ``env`` (already reset on its world)."""
+
+    def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
+        """(N, A) each agent's actions in its order of preference, given the last step's observation."""
+
+
+class Shielded:
+    """A ranking policy whose preferences the PIBT collision shield turns into moves (``core.shield``).
+
+    Its moves are valid under the collision model by construction and include following and pushing, which the
+    observation's stricter valid-action mask forbids, so the runner does not replace any (``replace_invalid``).
+    """
+
+    replace_invalid = False
+
+    def __init__(self, ranker: RankingPolicy, seed: int = 0, name: str | None = None) -> None:
+        self.ranker = ranker
+        self.shield = PibtShield(seed)
+        self.name = name or f"{ranker.name}, PIBT shield"
+        if hasattr(ranker, "env_kwargs"):
+            self.env_kwargs = ranker.env_kwargs
+
+    def reset(self, env: MAPFEnv) -> None:
+        self.ranker.reset(env)
+        self.shield.reset(env)
+
+    def act(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
+        return self.shield(env, self.ranker.preferences(env, obs, info))
+
+
+class Searched:
+    """A ranking policy planning with LaCAM (``core.lacam``): at its first step of an episode it searches for a plan
+    that brings the whole team home within the step limit (at most ``max_nodes`` configurations, each ranked by the
+    policy), then follows it (without a solution, its best partial plan, then it stays). The search's time counts
+    in the first step's time."""
+
+    replace_invalid = False
+
+    def __init__(self, ranker: RankingPolicy, max_nodes: int, seed: int = 0, name: str | None = None) -> None:
+        self.ranker = ranker
+        self.max_nodes = max_nodes
+        self.shield = PibtShield(seed)
+        self.name = name or f"{ranker.name}, LaCAM"
+        self.plan: np.ndarray | None = None
+        self.nodes = 0
+        if hasattr(ranker, "env_kwargs"):
+            self.env_kwargs = ranker.env_kwargs
+
+    def reset(self, env: MAPFEnv) -> None:
+        self.ranker.reset(env)
+        self.shield.reset(env)
+        self.plan = None
+
+    def act(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
+        if self.plan is None:
+            found = lacam(env, self.ranker, self.shield, self.max_nodes, env.config.max_steps - env.steps)
+            self.plan, self.nodes, self._start = found.cells, found.nodes, env.steps
+        t = env.steps - self._start
+        if t + 1 >= len(self.plan):
+            return np.zeros(env.config.num_agents, dtype=np.int64)
+        step = self.plan[t + 1] - self.plan[t]
+        return np.argmax(step[:, None] == env.grid.action_offsets()[None, :], axis=1)
+
+
+class DistanceGuided:
+    """A ranking policy's preferences re-ordered distance first (``core.shield.distance_first``): the policy
+    breaks the ties of PIBT's shortest-path order."""
+
+    def __init__(self, ranker: RankingPolicy) -> None:
+        self.ranker = ranker
+        self.name = ranker.name
+        for attr in ("env_kwargs", "memory", "recall"):
+            if hasattr(ranker, attr):
+                setattr(self, attr, getattr(ranker, attr))
+
+    def reset(self, env: MAPFEnv) -> None:
+        self.ranker.reset(env)
+
+    def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
+        return distance_first(env, self.ranker.preferences(env, obs, info))
+
+
+class DistanceRanker:
+    """Moves ranked by the distance to the own goal, ties at random (seeded per episode): PIBT's own order."""
+
+    name = "shortest-path preferences"
+    observes = False  # needs no observation, only where the agents stand (a search skips observing for it)
+
+    def __init__(self, seed: int = 0) -> None:
+        self.seed = seed
+        self._rng = np.random.default_rng(seed)
+
+    def reset(self, env: MAPFEnv) -> None:
+        self._rng = np.random.default_rng(episode_seed(self.seed + 1, env))
+
+    def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
+        return distance_preferences(env, self._rng)
+
+
+def shielded(ranker: RankingPolicy, shield: str, lacam_nodes: int, name: str | None = None) -> Shielded | Searched:
+    """``ranker`` under ``shield``: 'pibt' (one step at a time) or 'lacam' (a search over whole plans)."""
+    if shield == "lacam":
+        return Searched(ranker, lacam_nodes, name=name and f"{name}, LaCAM")
+    return Shielded(ranker, name=name and f"{name}, PIBT shield")
+
+
