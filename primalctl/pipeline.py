@@ -2,8 +2,10 @@
 
 It generates a 2D and a 3D dataset (gen-maps), solves every world with the ODrM* expert (solve-expert),
 trains a small PRIMAL network on the 2D dataset for a few seconds (train: far too short to learn much; it
-shows the pipeline, not a result), evaluates it and the greedy shortest-path baseline on every world
-(eval), and exports the first solved 3D world to AirSim files (export-airsim).
+shows the pipeline, not a result), evaluates the shipped model with the default inference (``eval``'s:
+its preferences under the LaCAM shield), the short-trained network and the greedy shortest-path baseline on
+every world (eval), animates the shipped model's first 2D episode, and exports the first solved 3D world to
+AirSim files (export-airsim).
 """
 
 from __future__ import annotations
@@ -47,6 +49,13 @@ class DemoRow:
     expert_time: float = 0.0
     model_success: bool | None = None  # the demo-trained network (2D worlds only)
     model_on_goal: float | None = None
+    shipped_success: bool = False  # the shipped model of the world's dimension, eval's default inference
+    shipped_cost: int = -1
+    shipped_on_goal: float = 0.0
+
+    @property
+    def label(self) -> str:
+        return f"{self.dim}D {'x'.join(map(str, self.shape))} #{self.index}"
 
 
 @dataclass
@@ -56,6 +65,9 @@ class DemoSummary:
     rows: list[DemoRow] = field(default_factory=list)
     airsim_dir: Path | None = None
     run_dir: Path | None = None
+    shipped: dict[int, str] = field(default_factory=dict)  # dim -> the shipped policy's name
+    animation: Path | None = None
+    details: Path | None = None
 
 
 def _episodes(name: str, path: Path, cfg: DemoConfig) -> list[DemoRow]:
@@ -72,6 +84,46 @@ def _episodes(name: str, path: Path, cfg: DemoConfig) -> list[DemoRow]:
                                 sol.status if sol else "", int(sol.attrs.get("sum_of_costs", -1)) if sol else -1,
                                 float(sol.attrs.get("wall_time", 0.0)) if sol else 0.0))
     return rows
+
+
+def _shipped(summary: DemoSummary, cfg: DemoConfig, log: Callable[[str], None]) -> None:
+    """The shipped model of each dimension, with eval's default inference, on every world; animates the first."""
+    from primalctl.evaluation.animate import write_animation
+    from primalctl.evaluation.plan import DEFAULT_SHIELD, LACAM_NODES
+    from primalctl.evaluation.policy import model_policy
+    from primalctl.evaluation.runner import run_episode
+
+    for dim in sorted({r.dim for r in summary.rows}):
+        policy = model_policy(None, dim=dim, pred_step=0, device="cpu", sample=True, heuristic=dim == 2,
+                              shield=DEFAULT_SHIELD, lacam_nodes=LACAM_NODES)
+        summary.shipped[dim] = policy.name
+        for row in (r for r in summary.rows if r.dim == dim):
+            with Dataset(summary.out_dir / row.dataset) as ds:
+                rec = run_episode(policy, ds.world(row.index), cfg.max_steps, keep_paths=summary.animation is None)
+            row.shipped_success, row.shipped_on_goal = rec.success, rec.on_goal_fraction
+            row.shipped_cost = rec.sum_of_costs if rec.success else -1
+            if summary.animation is None:
+                summary.animation = write_animation([rec], summary.out_dir / "animation.gif")
+        log(f"eval: shipped {policy.name} on every {dim}D world")
+
+
+def write_details(summary: DemoSummary) -> Path:
+    """Every world's row (expert, shipped model, short-trained network, baseline) as CSV."""
+    import csv
+
+    path = summary.out_dir / "demo-worlds.csv"
+    with path.open("w", newline="") as fh:
+        out = csv.writer(fh)
+        out.writerow(["world", "agents", "expert", "expert_sum_of_costs", "expert_s", "shipped_success",
+                      "shipped_sum_of_costs", "shipped_on_goal", "trained_success", "trained_on_goal",
+                      "baseline_success", "baseline_on_goal"])
+        for r in summary.rows:
+            out.writerow([r.label, r.agents, r.expert_status, r.expert_cost, f"{r.expert_time:.3f}",
+                          int(r.shipped_success), r.shipped_cost, f"{r.shipped_on_goal:.3f}",
+                          "" if r.model_success is None else int(r.model_success),
+                          "" if r.model_on_goal is None else f"{r.model_on_goal:.3f}", int(r.success),
+                          f"{r.on_goal:.3f}"])
+    return path
 
 
 def _export_first_solved(path: Path, out: Path) -> Path | None:
@@ -131,6 +183,8 @@ def run_demo(out_dir: Path, cfg: DemoConfig = DemoConfig(), log: Callable[[str],
         summary.datasets.append(path)
         summary.rows.extend(_episodes(name, path, cfg))
     summary.run_dir = _train_and_evaluate(out_dir, cfg, summary, log)
+    _shipped(summary, cfg, log)
+    summary.details = write_details(summary)
     summary.airsim_dir = _export_first_solved(out_dir / "worlds-3d.h5", out_dir / "airsim-3d")
     if summary.airsim_dir:
         log(f"export-airsim: first solved 3D world -> {summary.airsim_dir}/ (settings.json, waypoints)")

@@ -5,9 +5,9 @@ from __future__ import annotations
 from typing import Annotated
 
 import typer
-from rich.table import Table
 
 from primalctl.commands._common import console, print_json, reports_errors
+from primalctl.tables import compact_table
 
 bench_app = typer.Typer(help="Speed benchmarks; each prints a table, or one JSON object with --json.",
                         no_args_is_help=True)
@@ -38,9 +38,8 @@ def bench_env(
     if as_json:
         print_json(result)
         return
-    table = Table(title=f"bench env: {dim}D, {agents} agents, {size}^{dim}, density {density}")
-    for col in ("", "agent-steps/s", "ms/step", "reset s"):
-        table.add_column(col, justify="right")
+    table = compact_table(f"bench env: {dim}D, {agents} agents, {size}^{dim}, density {density}",
+                          ["", "agent-steps/s", "ms/step", "reset s"])
     table.add_row("primalctl", f"{result['agent_steps_per_s']:,.0f}", f"{result['ms_per_step']:.3f}",
                   f"{result['reset_s']:.3f}")
     peer = result.get("pogema")
@@ -70,9 +69,8 @@ def bench_expert(
     if as_json:
         print_json(result)
         return
-    table = Table(title=f"bench expert: inflation {inflation}, limit {time_limit} s, single process")
-    for col in ("set", "solved", "total s", "median ms", "od_mstar3 solved / total s*"):
-        table.add_column(col, justify="right")
+    table = compact_table(f"bench expert: inflation {inflation}, limit {time_limit} s, single process",
+                          ["set", "solved", "total s", "median ms", "od_mstar3*\nsolved / s"])
     for row in result["sets"]:
         ref = OD_MSTAR3_REFERENCE.get(row["set"])
         table.add_row(row["set"], f"{row['solved']}/{row['instances']}", f"{row['total_time_s']:.3f}",
@@ -90,10 +88,8 @@ OD_MSTAR3_REFERENCE = {
 }
 
 
-def _cases_table(title: str, rows: list[dict], columns: list[str]) -> Table:
-    table = Table(title=title)
-    for col in columns:
-        table.add_column(col, justify="right")
+def _cases_table(title: str, rows: list[dict], columns: list[str]):
+    table = compact_table(title, [c.replace("_", "\n", 1) if len(c) > 8 else c for c in columns], left=0)
     for r in rows:
         table.add_row(*(f"{r[c]:,.1f}" if isinstance(r[c], float) else str(r[c]) for c in columns))
     return table
@@ -134,9 +130,8 @@ def bench_eval(
     if as_json:
         print_json(result)
         return
-    table = Table(title=f"bench eval: {agents} agents, {result['device']}, medians")
-    for col in ("world", "network", "shield", "reset ms", "step ms", "net ms", "shield ms"):
-        table.add_column(col, justify="right" if "ms" in col else "left")
+    table = compact_table(f"bench eval: {agents} agents, {result['device']}, medians",
+                          ["world", "network", "shield", "reset\nms", "step\nms", "net\nms", "shield\nms"], left=3)
     for r in result["cases"]:
         net = f"{r['preset']} p{r['pred_step']}" + (" h" if r["heuristic"] else "") + (
             " bf16" if r["precision"] == "bf16" else "")

@@ -6,9 +6,9 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.table import Table
 
 from primalctl.commands._common import console, reports_errors
+from primalctl.tables import compact_table
 
 dataset_app = typer.Typer(help="Inspect datasets and merge sharded solve-expert results.", no_args_is_help=True)
 
@@ -41,9 +41,8 @@ def info(path: Annotated[Path, typer.Argument(help="A primalctl dataset (.h5).")
             w = ds.world(i)
             shapes["x".join(map(str, w.shape)) + f", {w.num_agents} agents"] += 1
         statuses = Counter(ds.solution_status(i) for i in ds.solution_indices())
-        table = Table(title=f"{path}: {len(ds)} worlds, schema {ds.attrs.get('schema_version')}")
-        table.add_column("worlds")
-        table.add_column("count", justify="right")
+        table = compact_table(f"{path}: {len(ds)} worlds, schema {ds.attrs.get('schema_version')}",
+                              ["worlds", "count"])
         for k, v in sorted(shapes.items()):
             table.add_row(k, str(v))
         for k, v in sorted(statuses.items()):

@@ -14,6 +14,7 @@ from rich.table import Table
 from primalctl.core.pathsfile import write_episodes
 from primalctl.evaluation.errors import EvaluationError
 from primalctl.evaluation.pipeline import CellResult, EvalResult
+from primalctl.tables import compact_table
 
 
 def _pct(value: float | None) -> str:
@@ -25,25 +26,30 @@ def _num(value: float | None, digits: int = 1) -> str:
 
 
 def results_table(result: EvalResult, title: str = "primalctl eval") -> Table:
-    """Cells as rows; policy, baseline and PRIMAL's published success side by side."""
+    """Cells as rows; policy, baseline and PRIMAL's published success side by side, within 80 columns
+    (the episodes go to the title when every cell has as many; the rest of the figures are in results.csv)."""
     has_base = any(c.baseline_summary for c in result.cells)
     has_pub = any(c.published is not None for c in result.cells)
-    table = Table(title=title)
-    for name in ("world", "agents", "eps", "success", "length", "SoC", "SoC/LB", "on goal", "ms/step"):
-        table.add_column(name, justify="left" if name == "world" else "right")
+    episodes = {c.summary["episodes"] for c in result.cells}
+    same = len(episodes) == 1
+    if same:
+        title += f"; {episodes.pop()} episode{'s' if result.cells[0].summary['episodes'] != 1 else ''} per cell"
+    columns = ["world", "agents", *([] if same else ["eps"]), "success", "steps", "SoC\n/LB", "on\ngoal",
+               "ms\n/step"]
     if has_base:
-        for name in ("ODrM* succ", "ODrM* len", "ODrM* SoC"):
-            table.add_column(name, justify="right")
+        base = {"odrm": "ODrM*"}.get(result.cells[0].baseline_name or "", "baseline")
+        columns += [f"{base}\nsuccess", f"{base}\nSoC/LB"]
     if has_pub:
-        table.add_column("PRIMAL pub.", justify="right")
+        columns.append("PRIMAL\npub.")
+    table = compact_table(title, columns)
     for c in result.cells:
         s = c.summary
-        row = [c.cell.label().rsplit(" n=", 1)[0], str(c.cell.agents), str(s["episodes"]), _pct(s["success_rate"]),
-               _num(s["mean_episode_length"]), _num(s["mean_sum_of_costs"]), _num(s["mean_soc_ratio"], 2),
-               _pct(s["mean_on_goal_fraction"]), _num(s["mean_step_time_ms"], 2)]
+        row = [c.cell.label().rsplit(" n=", 1)[0], str(c.cell.agents), *([] if same else [str(s["episodes"])]),
+               _pct(s["success_rate"]), _num(s["mean_episode_length"]), _num(s["mean_soc_ratio"], 2),
+               _pct(s["mean_on_goal_fraction"]), _num(s["mean_step_time_ms"], 1)]
         if has_base:
             b = c.baseline_summary or {}
-            row += [_pct(b.get("success_rate")), _num(b.get("mean_episode_length")), _num(b.get("mean_sum_of_costs"))]
+            row += [_pct(b.get("success_rate")), _num(b.get("mean_soc_ratio"), 2)]
         if has_pub:
             row.append(_pct(c.published))
         table.add_row(*row)

@@ -29,11 +29,24 @@ def test_bench_env_bad_density():
     assert res.exit_code == 2 and "density" in res.output
 
 
-def test_demo_runs_end_to_end(tmp_path):
-    res = runner.invoke(app, ["demo", "--out", str(tmp_path / "demo")])
+def test_demo_runs_end_to_end_and_its_summary_fits_80_columns(tmp_path):
+    import csv
+    import re
+
+    res = runner.invoke(app, ["demo", "--out", str(tmp_path / "demo")], env={"COLUMNS": "80"})
     assert res.exit_code == 0, res.output
-    assert "expert solved 8/8 worlds" in res.output
+    table = res.output[res.output.index("demo: the same worlds"):res.output.index("shipped model solved")]
+    assert "ODrM* expert" in table and all(len(line) <= 80 for line in table.splitlines()), table
     demo = tmp_path / "demo"
+    line = " ".join(res.output.split())  # the summary line, unwrapped
+    found = re.search(r"shipped model solved (\d)/8 worlds, expert (\d)/8, baseline (\d)/8", line)
+    assert found, res.output
+    rows = list(csv.DictReader((demo / "demo-worlds.csv").open()))
+    assert len(rows) == 8  # the line counts what the per-world file says
+    assert int(found[1]) == sum(r["shipped_success"] == "1" for r in rows)
+    assert int(found[2]) == sum(r["expert"] == "solved" for r in rows) == 8
+    assert int(found[3]) == sum(r["baseline_success"] == "1" for r in rows)
+    assert "animation " in line and (demo / "animation.gif").stat().st_size > 0
     assert (demo / "worlds-2d.h5").exists() and (demo / "worlds-3d.h5").exists()
     assert (demo / "airsim-3d" / "settings.json").exists()
 

@@ -35,7 +35,7 @@ def test_tiny_world_writes_table_json_csv_plots_paths_and_gif(tmp_path):
     out, paths = tmp_path / "out", tmp_path / "paths.h5"
     res = ok(run_eval("--size", 10, "--density", 0.1, "--agents", 4, "--episodes", 4, "--out", out,
                       "--save-paths", paths, "--animate", 2))
-    assert "success" in res.output and "2D 10x10 d=0.10" in res.output and "PRIMAL pub." in res.output
+    assert "success" in res.output and "2D 10x10 d=0.10" in res.output and "PRIMAL" in res.output
     cells = json.loads((out / "results.json").read_text())
     assert isinstance(cells, list) and len(cells) == 1
     cell = cells[0]
@@ -69,9 +69,12 @@ def test_3d_world_and_animation(tmp_path):
 
 def test_odrm_baseline_beside_the_policy(tmp_path):
     out = tmp_path / "b"
-    res = ok(run_eval("--size", 8, "--density", 0.1, "--agents", 3, "--episodes", 3, "--baseline", "odrm",
-                      "--baseline-time-limit", 2, "--out", out))
-    assert "ODrM* succ" in res.output
+    res = ok(runner.invoke(app, ["eval", "--dim", "3", "--size", "8", "--density", "0.1", "--agents", "3",
+                                 "--episodes", "3", "--baseline", "odrm", "--baseline-time-limit", "2",
+                                 "--out", str(out)], env={"COLUMNS": "80"}))
+    table = res.output[res.output.index("primalctl eval:"):res.output.index("wrote ")]
+    assert "ODrM*" in table and "SoC/LB" in table and "3D 8x8x8 d=0.10" in table
+    assert all(len(line) <= 80 for line in table.splitlines()), table  # readable in a terminal, a log, a pipe
     cell = json.loads((out / "results.json").read_text())[0]
     assert cell["baseline"] == "odrm" and cell["baseline_success_rate"] == 1.0
     assert cell["baseline_mean_episode_length"] <= cell["max_steps"]
