@@ -51,6 +51,11 @@ def _view(row: dict) -> Table:
 
 
 LOG_EVERY_S = 60.0
+WHAT, BUDGET, RUN = "What to train", "Budget", "Run"
+
+
+def _opt(help: str, panel: str, *names: str) -> typer.models.OptionInfo:
+    return typer.Option(*names, help=help, rich_help_panel=panel, show_default=True)
 
 
 def _line(row: dict) -> str:
@@ -75,22 +80,28 @@ def _log_lines(every_s: float):
 
 @reports_errors
 def train(
-    dim: Annotated[int | None, typer.Option(help="2 or 3.")] = None,
-    pred_step: Annotated[int | None, typer.Option(help="PRIMALc prediction steps (0 = plain PRIMAL).")] = None,
-    preset: Annotated[str | None, typer.Option(help="Network size: small (CPU-friendly) or paper.")] = None,
-    data: Annotated[Path | None, typer.Option(help="Dataset with worlds and expert solutions (solve-expert).")] = None,
-    out: Annotated[Path | None, typer.Option(
-        "--out", "-o", help="Run folder (default runs/train-<dim>d-p<N>).")] = None,
-    config: Annotated[Path | None, typer.Option(help="YAML config (see docs/training.md); flags override it.")] = None,
-    device: Annotated[str, typer.Option(help="auto, cpu or cuda.")] = "auto",
-    workers: Annotated[int | None, typer.Option(help="Environments stepped together per process.")] = None,
-    episodes: Annotated[int | None, typer.Option(help="Budget: total episodes.")] = None,
-    steps: Annotated[int | None, typer.Option(help="Budget: total agent-steps.")] = None,
-    minutes: Annotated[float | None, typer.Option(help="Budget: minutes of this run (default 30).")] = None,
-    seed: Annotated[int | None, typer.Option(help="Seed.")] = None,
-    resume: Annotated[Path | None, typer.Option(help="Continue the run in this folder from its checkpoint.")] = None,
-    init: Annotated[Path | None, typer.Option(
-        help="Start from this checkpoint's weights (fine-tuning); fresh optimizer and counters.")] = None,
+    dim: Annotated[int | None, _opt("2 or 3. \\[default: 2, or the --config's]", WHAT)] = None,
+    pred_step: Annotated[int | None, _opt("PRIMALc prediction steps (0 = plain PRIMAL). \\[default: 0, or the "
+                                          "--config's]", WHAT)] = None,
+    preset: Annotated[str | None, _opt("Network size: small (CPU-friendly) or paper. \\[default: small, or the "
+                                       "--config's]", WHAT)] = None,
+    config: Annotated[Path | None, _opt("YAML config (docs/training.md); flags override it. \\[default: the "
+                                        "built-in defaults]", WHAT)] = None,
+    data: Annotated[Path | None, _opt("Dataset with worlds and expert solutions (solve-expert). \\[default: "
+                                      "worlds generated on the fly, PRIMAL's distribution]", WHAT)] = None,
+    init: Annotated[Path | None, _opt("Start from this checkpoint's weights (fine-tuning); fresh optimizer and "
+                                      "counters. \\[default: random weights]", WHAT)] = None,
+    minutes: Annotated[float | None, _opt("Budget: minutes of this run. \\[default: 30 unless --episodes or "
+                                          "--steps is given]", BUDGET)] = None,
+    episodes: Annotated[int | None, _opt("Budget: total episodes. \\[default: no limit]", BUDGET)] = None,
+    steps: Annotated[int | None, _opt("Budget: total agent-steps. \\[default: no limit]", BUDGET)] = None,
+    out: Annotated[Path | None, _opt("Run folder. \\[default: runs/train-<dim>d-p<N>]", RUN, "--out", "-o")] = None,
+    resume: Annotated[Path | None, _opt("Continue the run in this folder from its checkpoint. \\[default: a new "
+                                        "run]", RUN)] = None,
+    device: Annotated[str, _opt("auto, cpu or cuda.", RUN)] = "auto",
+    workers: Annotated[int | None, _opt("Environments stepped together per process. \\[default: 4, or the "
+                                        "--config's]", RUN)] = None,
+    seed: Annotated[int | None, _opt("Seed. \\[default: 0, or the --config's]", RUN)] = None,
 ) -> None:
     """Train PRIMAL / PRIMALc with A2C and imitation of the ODrM* expert; writes RUN/checkpoint.pt.
 
