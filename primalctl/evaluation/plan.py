@@ -10,14 +10,15 @@ from primalctl.evaluation.policy import BatchPolicy, PolicyFactory, policy_facto
 
 
 def plan_outputs(out: Path, save_paths: Path | None, animate: int, workers: int) -> None:
-    """Create the output folder; refuse a paths file in a missing folder and negative counts."""
+    """Create the output folder; refuse a paths file in a missing folder (other than the output folder, which
+    is made here) and negative counts."""
     if animate < 0:
         raise EvaluationError(f"--animate {animate} must be 0 (none) or a number of episodes")
     if workers < 1:
         raise EvaluationError(f"--workers {workers} must be at least 1")
     if out.exists() and not out.is_dir():
         raise EvaluationError(f"--out {out} is a file; give a folder for the results")
-    if save_paths is not None and not save_paths.parent.is_dir():
+    if save_paths is not None and not save_paths.parent.is_dir() and save_paths.parent.resolve() != out.resolve():
         raise EvaluationError(f"cannot write {save_paths}: folder {save_paths.parent} does not exist")
     out.mkdir(parents=True, exist_ok=True)
 

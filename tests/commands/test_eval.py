@@ -310,3 +310,14 @@ def test_the_shield_works_with_workers_paths_animations_the_baseline_maps_and_da
     ok(runner.invoke(app, ["eval", "--policy", policy, "--shield", shield, "--data", str(data),
                            "--out", str(tmp_path / "d")]))
     assert json.loads((tmp_path / "d" / "results.json").read_text())[0]["episodes"] == 2
+
+
+def test_save_paths_may_go_into_the_new_output_folder_but_not_a_missing_one(tmp_path):
+    out = tmp_path / "new"
+    ok(run_eval("--policy", "pibt", "--size", 8, "--agents", 3, "--episodes", 1, "--out", out,
+                "--save-paths", out / "paths.h5"))
+    assert (out / "paths.h5").is_file()
+    res = run_eval("--policy", "pibt", "--size", 8, "--agents", 3, "--episodes", 1, "--out", tmp_path / "b",
+                   "--save-paths", tmp_path / "missing" / "paths.h5")
+    one_line_error(res, "folder")
+    assert not (tmp_path / "b").exists()  # nothing written before the error
