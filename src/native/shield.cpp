@@ -20,7 +20,10 @@ public:
         const int64_t here = cells_[i];
         int64_t cand[8];
         int64_t m = 0;
-        for (int64_t k = 0; k < width_ && m < 8 && prefs_[i * width_ + k] >= 0; ++k) cand[m++] = prefs_[i * width_ + k];
+        for (int64_t k = 0; k < width_ && m < 8 && prefs_[i * width_ + k] >= 0; ++k) {
+            const int64_t a = prefs_[i * width_ + k];  // walls are never candidates: a reversed list (a swap) must
+            if (!g_.blocked[here + g_.action_offset(a)]) cand[m++] = a;  // start with the last cell i can take
+        }
         const int64_t pulled = swap_ ? swap_partner(i, cand, m) : -1;
         if (pulled >= 0) {  // i backs away, and the agent it would have to pass follows it (see the header)
             std::reverse(cand, cand + m);

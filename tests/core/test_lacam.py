@@ -64,6 +64,17 @@ def test_lacam_solves_what_pibt_does_not():
     assert report.valid and report.reached, str(report)
 
 
+def test_an_agent_at_home_in_the_mouth_of_a_pocket_comes_out_for_the_one_whose_goal_is_inside():
+    """A random 40x40 world (10%, 8 agents) where one agent's goal ends a two-cell pocket whose mouth is another's
+    goal: the second must come out, let the first in and follow it. Before the swap's pull worked next to walls,
+    no budget (20,000 configurations) solved it; ODrM* does, with makespan 44."""
+    world = random_world(np.random.default_rng([90210, 8]), 2, 40, 0.1, 8)
+    env, found = search(world, max_nodes=1000)
+    assert found.solved
+    report = validate_paths(world, env.grid.positions(found.cells))
+    assert report.valid and report.reached, str(report)
+
+
 @pytest.mark.parametrize("dim, size, density, agents", [(2, 8, 0.2, 12), (2, 10, 0.3, 10), (3, 4, 0.1, 8)])
 def test_plans_are_valid_under_the_collision_model(dim, size, density, agents):
     for k in range(4):

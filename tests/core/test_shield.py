@@ -128,6 +128,18 @@ def test_the_swap_backs_away_and_pulls_the_agent_out_of_a_dead_end():
     assert shield_actions(env, prefs, np.array([0, 1]), swap=False).tolist() == [STAY, STAY]
 
 
+def test_the_swap_pulls_even_when_walls_rank_last():
+    """B stands at home in the mouth of a pocket, A's goal at its end, with walls around A: A backs away to the
+    last cell it can enter and pulls B out (a wall, first in the reversed list, once stopped the pull)."""
+    world = World(world_from_ascii("#.##\n#BA.\n##..").obstacles, np.array([[1, 2], [1, 1]]),
+                  np.array([[0, 1], [1, 1]]))
+    env = MAPFEnv(world=world, view_size=3, copy_obs=False)
+    env.reset(options={"world": world})
+    prefs = distance_preferences(env, np.random.default_rng(0))
+    actions = shield_actions(env, prefs, np.array([0, 1])).tolist()
+    assert actions[1] == RIGHT and actions[0] in (RIGHT, DOWN)
+
+
 def run(env: MAPFEnv, shielded: bool, steps: int = 60) -> bool:
     """Shortest-path preferences; shielded: PIBT; else the naive shield (each agent's first choice, refused
     moves become stays by the collision model)."""
