@@ -1,5 +1,5 @@
 # A second stage of benchmarks/learning/learn-2d-pred2-heuristic-neighbours.yaml: the same worlds and losses,
-# started with --init from session 9's shipped model, that recipe after 60 minutes and 130,986 episodes (git
+# started with --init from the first stage's model, that recipe after 60 minutes and 130,986 episodes (git
 # show 94cd64b:primalctl/models/shipped/primal-2d-pred2-heuristic.pt > START.pt). --init starts fresh counters
 # and a fresh optimizer, so lr and lr_adapt_coeff are set to continue PRIMAL's schedule where the first stage
 # stopped: 0.001 / sqrt(1 + 5e-5 * (130986 + n)) equals 0.000364 / sqrt(1 + 6.62e-6 * n) at episode n of this

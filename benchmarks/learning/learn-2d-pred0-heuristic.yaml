@@ -1,6 +1,6 @@
-# Learning check (issue 4) with heuristic channels (world.heuristic: not in PRIMAL; DHC and PRIMAL2 add them),
-# every DAgger episode greedy and a weight average (ema_decay); otherwise learn-2d-pred0.yaml.
-# 2D, 10x10 at 10% density, 4 agents, small preset, 30 CPU minutes.
+# The recipe of the shipped primal-2d-pred0-heuristic.pt, eval's default model (docs/results.md): learn-2d-pred0.yaml
+# with heuristic channels (world.heuristic: not in PRIMAL; DHC and PRIMAL2 add them). 2D, 10x10 at 10%, 4 agents,
+# small preset, 30 CPU minutes (benchmarks/learning/run.sh 2 0 RUN heuristic).
 dim: 2
 pred_step: 0
 workers: 16

@@ -1,4 +1,6 @@
-# Learning check (issue 4): 2D, 10x10 at 10% density, 4 agents, small preset, 30 CPU minutes.
+# The recipe of the shipped primal-2d-pred0.pt (docs/results.md): PRIMAL's observation, imitation only in DAgger
+# mode, every DAgger episode greedy, a weight average (ema_decay). 2D, 10x10 at 10%, 4 agents, small preset,
+# 30 CPU minutes (benchmarks/learning/run.sh 2 0).
 dim: 2
 pred_step: 0
 workers: 16
@@ -7,7 +9,8 @@ lr: 0.001
 grad_clip: 40.0
 il_prob: 1.0
 il_mode: dagger
-dagger_greedy: 0.5
+dagger_greedy: 1.0
 expert_inflation: 1.0
 expert_time_limit: 1.0
 world: {distribution: uniform, size: 10, density: 0.1, agents: 4, max_steps: 64}
+ema_decay: 0.995

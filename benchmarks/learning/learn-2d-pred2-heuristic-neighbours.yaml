@@ -1,6 +1,7 @@
-# Learning check (issue 4) for PRIMALc with heuristic channels (world.heuristic: not in PRIMAL) and the
-# other-agents'-goals channel as PRIMAL's code fills it (world.neighbour_goals); otherwise
-# learn-2d-pred2-heuristic.yaml. 2D, 10x10 at 10% density, 4 agents, small preset, 30 CPU minutes.
+# The first stage of the shipped primal-2d-pred2-heuristic.pt (docs/results.md; 60 minutes, then
+# continue-2d-pred2-heuristic-neighbours.yaml): PRIMALc with heuristic channels (world.heuristic: not in PRIMAL)
+# and the other agents' goals channel as PRIMAL's code fills it (world.neighbour_goals). 2D, 10x10 at 10%,
+# 4 agents, small preset.
 dim: 2
 pred_step: 2
 workers: 16

@@ -1,4 +1,5 @@
-# Learning check (issue 4): 2D, 10x10 at 10% density, 4 agents, small preset, 30 CPU minutes.
+# The recipe of the shipped primal-2d-pred2.pt (docs/results.md): PRIMALc, 2D, 10x10 at 10%, 4 agents, small
+# preset, 30 CPU minutes (benchmarks/learning/run.sh 2 2).
 dim: 2
 pred_step: 2
 workers: 16

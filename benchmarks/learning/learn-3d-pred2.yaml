@@ -1,4 +1,5 @@
-# Learning check (issue 4): 3D, 8x8x8 at 10% density, 4 agents, small preset with a 7^3 view, 30 CPU minutes.
+# The recipe of the shipped primal-3d-pred2.pt (docs/results.md): PRIMALc, 3D, 8x8x8 at 10%, 4 agents, small
+# preset with a 7^3 view, 30 CPU minutes (benchmarks/learning/run.sh 3 2).
 dim: 3
 pred_step: 2
 workers: 16

@@ -412,8 +412,8 @@ def test_benchmark_training_configs_load():
     from primalctl.config import load_yaml
 
     bench = Path(__file__).parents[2] / "benchmarks"
-    configs = sorted(bench.glob("learning/*.yaml")) + sorted(bench.glob("suite/*.yaml"))
-    assert len(configs) == 29
+    configs = sorted(bench.glob("learning/*.yaml"))
+    assert len(configs) == 7  # the recipes of the shipped models (docs/results.md)
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
@@ -421,13 +421,12 @@ def test_benchmark_training_configs_load():
 
 @pytest.mark.parametrize("second, first, episodes", [
     ("continue-2d-pred2-heuristic-neighbours", "learn-2d-pred2-heuristic-neighbours", 130986),
-    ("continue-2d-pred0-ema", "learn-2d-pred0-ema", 56727),
-    ("stage3-2d-pred2-heuristic-neighbours", "learn-2d-pred2-heuristic-neighbours", 130986 + 360513),
 ])
 def test_later_stage_configs_continue_the_first_stage(second, first, episodes):
     """A later stage (--init from the earlier stages' model) is the first stage's recipe with PRIMAL's learning
     rate schedule shifted by the earlier stages' episodes, so the stages together follow one schedule: either
-    with lr and lr_adapt_coeff derived by hand (session 10's second stages) or with lr_episode_offset."""
+    with lr and lr_adapt_coeff derived by hand (the shipped heuristic PRIMALc's second stage) or with
+    lr_episode_offset."""
     import dataclasses
     import math
     from pathlib import Path
