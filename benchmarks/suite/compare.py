@@ -59,20 +59,10 @@ def _pct(value) -> str:
     return "" if value is None else f"{100 * value:.0f}"
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--run", action="append", required=True, help="LABEL=FOLDER[,FOLDER...] (repeat)")
-    parser.add_argument("--csv", type=Path)
-    parser.add_argument("--plot", type=Path)
-    parser.add_argument("--paired", help="A,B: two labels to compare episode by episode")
-    args = parser.parse_args()
-    runs = {}
-    for spec in args.run:
-        label, _, folders = spec.partition("=")
-        runs[label] = load_run(folders)
-    keys = sorted({k for cells, _ in runs.values() for k in cells})
+def merged_rows(runs: dict) -> list[dict]:
+    """One row per cell: PRIMAL's rate, ODrM*'s (from the run that carried it), and every run's figures."""
     rows = []
-    for key in keys:
+    for key in sorted({k for cells, _ in runs.values() for k in cells}):
         row = {"dim": key[0], "side": key[1], "density": key[2], "agents": key[3], "primal_published": None,
                "odrm_episodes": None, "odrm_success": None, "odrm_soc_ratio": None}
         for label, (cells, _) in runs.items():
@@ -87,7 +77,10 @@ def main() -> None:
                 row["odrm_success"] = cell["baseline_success_rate"]
                 row["odrm_soc_ratio"] = cell["baseline_mean_soc_ratio"]
         rows.append(row)
-    labels = list(runs)
+    return rows
+
+
+def print_table(rows: list[dict], labels: list[str]) -> None:
     head = ["side", "density", "agents", *[f"{lb} (eps)" for lb in labels], "ODrM* (eps)", "PRIMAL"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
@@ -98,6 +91,9 @@ def main() -> None:
         print(f"| {r['side']} | {r['density']:.1f} | {r['agents']} | " + " | ".join(runs_text)
               + f" | {odrm} | {_pct(r['primal_published'])} |")
     print()
+
+
+def print_against_primal(rows: list[dict], labels: list[str]) -> None:
     for lb in labels:
         mine = [r for r in rows if r[f"{lb}_success"] is not None and r["primal_published"] is not None]
         if not mine:
@@ -109,27 +105,49 @@ def main() -> None:
                  f"{_pct(r['primal_published'])}" for r in mine if r[f"{lb}_success"] < r["primal_published"] - 1e-9]
         print(f"{lb}: {met} of {len(mine)} published cells met, mean {100 * mean:.1f}% against PRIMAL's "
               f"{100 * primal:.1f}% over the same cells" + (f"; below: {', '.join(short)}" if short else ""))
+
+
+def print_paired(runs: dict, a: str, b: str) -> None:
+    print(f"\npaired, {a} against {b} (episodes both solved; sum of costs {a} / {b}):")
+    for key in sorted(set(runs[a][1]) & set(runs[b][1])):
+        ea, eb = runs[a][1][key], runs[b][1][key]
+        common = sorted(set(ea) & set(eb))
+        both = [i for i in common if ea[i][0] and eb[i][0]]
+        if not both:
+            continue
+        ratio = sum(ea[i][1] for i in both) / sum(eb[i][1] for i in both)
+        sa = sum(ea[i][0] for i in common) / len(common)
+        sb = sum(eb[i][0] for i in common) / len(common)
+        print(f"  {key[1]}x{key[1]} d={key[2]:.1f} n={key[3]}: {len(common)} worlds, success {_pct(sa)} "
+              f"against {_pct(sb)}, {len(both)} solved by both, SoC ratio {ratio:.3f}")
+
+
+def write_csv(rows: list[dict], path: Path) -> None:
+    with path.open("w", newline="") as fh:
+        out = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        out.writeheader()
+        for r in rows:
+            out.writerow({k: ("" if v is None else round(v, 4) if isinstance(v, float) else v) for k, v in r.items()})
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--run", action="append", required=True, help="LABEL=FOLDER[,FOLDER...] (repeat)")
+    parser.add_argument("--csv", type=Path)
+    parser.add_argument("--plot", type=Path)
+    parser.add_argument("--paired", help="A,B: two labels to compare episode by episode")
+    args = parser.parse_args()
+    runs = {}
+    for spec in args.run:
+        label, _, folders = spec.partition("=")
+        runs[label] = load_run(folders)
+    rows, labels = merged_rows(runs), list(runs)
+    print_table(rows, labels)
+    print_against_primal(rows, labels)
     if args.paired:
-        a, b = args.paired.split(",")
-        print(f"\npaired, {a} against {b} (episodes both solved; sum of costs {a} / {b}):")
-        for key in keys:
-            ea, eb = runs[a][1].get(key, {}), runs[b][1].get(key, {})
-            common = sorted(set(ea) & set(eb))
-            both = [i for i in common if ea[i][0] and eb[i][0]]
-            if not both:
-                continue
-            ratio = sum(ea[i][1] for i in both) / sum(eb[i][1] for i in both)
-            sa = sum(ea[i][0] for i in common) / len(common)
-            sb = sum(eb[i][0] for i in common) / len(common)
-            print(f"  {key[1]}x{key[1]} d={key[2]:.1f} n={key[3]}: {len(common)} worlds, success {_pct(sa)} "
-                  f"against {_pct(sb)}, {len(both)} solved by both, SoC ratio {ratio:.3f}")
+        print_paired(runs, *args.paired.split(","))
     if args.csv:
-        with args.csv.open("w", newline="") as fh:
-            out = csv.DictWriter(fh, fieldnames=list(rows[0]))
-            out.writeheader()
-            for r in rows:
-                out.writerow({k: ("" if v is None else round(v, 4) if isinstance(v, float) else v)
-                              for k, v in r.items()})
+        write_csv(rows, args.csv)
         print(f"wrote {args.csv}")
     if args.plot:
         plot(rows, labels, args.plot)
