@@ -167,6 +167,7 @@ def plot(rows: list[dict], labels: list[str], path: Path) -> None:
                              squeeze=False)
     series = [(lb, f"{lb}_success", "o-") for lb in labels] + [("ODrM* (1 s)", "odrm_success", "s:"),
                                                                ("PRIMAL (published)", "primal_published", "k--")]
+    order = {name: len(series) - i for i, (name, _, _) in enumerate(series)}  # the first run drawn on top
     for i, side in enumerate(sides):
         for j, d in enumerate(dens):
             ax = axes[i][j]
@@ -175,7 +176,7 @@ def plot(rows: list[dict], labels: list[str], path: Path) -> None:
                 pts = [(r["agents"], r[col]) for r in cell if r[col] is not None]
                 if pts:
                     ax.plot([math.log2(p[0]) for p in pts], [100 * p[1] for p in pts], style, label=name,
-                            markersize=3, linewidth=1)
+                            markersize=3, linewidth=1, zorder=order[name])
             ax.set_title(f"{side}x{side}, density {d:.1f}", fontsize=8)
             ax.set_ylim(-5, 105)
             ax.tick_params(labelsize=7)
