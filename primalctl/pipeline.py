@@ -89,13 +89,11 @@ def _episodes(name: str, path: Path, cfg: DemoConfig) -> list[DemoRow]:
 def _shipped(summary: DemoSummary, cfg: DemoConfig, log: Callable[[str], None]) -> None:
     """The shipped model of each dimension, with eval's default inference, on every world; animates the first."""
     from primalctl.evaluation.animate import write_animation
-    from primalctl.evaluation.plan import DEFAULT_SHIELD, LACAM_NODES
-    from primalctl.evaluation.policy import model_policy
+    from primalctl.evaluation.plan import policy_for_dim
     from primalctl.evaluation.runner import run_episode
 
     for dim in sorted({r.dim for r in summary.rows}):
-        policy = model_policy(None, dim=dim, pred_step=0, device="cpu", sample=True, heuristic=dim == 2,
-                              shield=DEFAULT_SHIELD, lacam_nodes=LACAM_NODES)
+        _, policy = policy_for_dim("model", dim, None, 0, "cpu")  # eval's defaults, as `primalctl eval` takes them
         summary.shipped[dim] = policy.name
         for row in (r for r in summary.rows if r.dim == dim):
             with Dataset(summary.out_dir / row.dataset) as ds:

@@ -113,12 +113,8 @@ class PibtShield:
 def distance_preferences(env: MAPFEnv, rng: np.random.Generator) -> np.ndarray:
     """(N, A) every agent's actions ranked by the distance from their target cell to its goal, nearest first;
     ties broken at random by ``rng``; moves into walls or cells from which the goal is unreachable last."""
-    dist = env.goal_distances()
-    offsets = env.grid.action_offsets()
-    n = env.config.num_agents
-    targets = env.occ.cells[:, None] + offsets[None, :]
-    d = dist[np.arange(n)[:, None], targets].astype(np.float64)
-    d[d < 0] = np.inf
+    moves = env.grid.action_offsets().size
+    d = _move_distances(env, np.broadcast_to(np.arange(moves), (env.config.num_agents, moves)))
     key = d + 0.5 * rng.random(d.shape)  # distances are integers: the noise only orders ties
     return np.argsort(key, axis=1)
 
@@ -129,9 +125,16 @@ def distance_first(env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:
     walls or cut-off cells come last. With the shield this keeps PIBT's progress rule: the agent of highest priority
     always takes a step along a shortest path when one is free."""
     prefs = np.asarray(preferences, dtype=np.int64)
-    n = env.config.num_agents
-    targets = env.occ.cells[:, None] + env.grid.action_offsets()[np.maximum(prefs, 0)]
-    d = env.goal_distances()[np.arange(n)[:, None], targets].astype(np.float64)
-    d[(d < 0) | (prefs < 0)] = np.inf
+    d = _move_distances(env, np.maximum(prefs, 0))
+    d[prefs < 0] = np.inf
     return np.take_along_axis(prefs, np.argsort(d, axis=1, kind="stable"), axis=1)
 
+
+
+def _move_distances(env: MAPFEnv, actions: np.ndarray) -> np.ndarray:
+    """(N, K) float: the distance from the cell each of an agent's ``actions`` (N, K) leads to, to the agent's
+    goal; inf for walls and cells cut off from it."""
+    targets = env.occ.cells[:, None] + env.grid.action_offsets()[actions]
+    d = env.goal_distances()[np.arange(env.config.num_agents)[:, None], targets].astype(np.float64)
+    d[d < 0] = np.inf
+    return d

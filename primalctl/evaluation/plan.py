@@ -58,6 +58,15 @@ def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred
     dims = sorted({cw.cell.dim for cw in cells})
     if len(dims) > 1:
         raise EvaluationError("the worlds mix 2D and 3D; evaluate one dimension at a time")
+    return policy_for_dim(kind, dims[0], checkpoint, pred_step, device, sample, bf16, heuristic, temperature, shield,
+                          lacam_nodes)
+
+
+def policy_for_dim(kind: str, dim: int, checkpoint: Path | None, pred_step: int, device: str,
+                   sample: bool | None = None, bf16: bool = False, heuristic: bool | None = None,
+                   temperature: float = 1.0, shield: str | None = None,
+                   lacam_nodes: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
+    """``policy_for`` for worlds of dimension ``dim`` (the demo's way to eval's default inference)."""
     if pred_step < 0:
         raise EvaluationError(f"--pred-step {pred_step} must be 0 (PRIMAL) or more (PRIMALc)")
     for flag, value in (("--checkpoint", checkpoint is not None), ("--heuristic", heuristic),
@@ -69,11 +78,11 @@ def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred
     shield, lacam_nodes = _check_shield(kind, shield, lacam_nodes)
     model = kind == "model"
     sample = model and (shield != "none" if sample is None else sample)
-    heuristic = model and (dims[0] == 2 and checkpoint is None if heuristic is None else heuristic)
+    heuristic = model and (dim == 2 and checkpoint is None if heuristic is None else heuristic)
     if temperature != 1.0 and not sample:
         raise EvaluationError(f"--temperature {temperature:g} scales sampled preferences; drop --greedy "
                               "(greedy ranks have no temperature)")
-    factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dims[0],
+    factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dim,
                              pred_step=pred_step, device=device, sample=sample, bf16=bf16, heuristic=heuristic,
                              temperature=temperature, shield=shield, lacam_nodes=lacam_nodes)
     return factory, factory()

@@ -20,11 +20,6 @@ from primalctl.core.observation import BASE_CHANNELS, Observer
 from primalctl.models.network import PrimalNet
 
 
-def action_offsets(env: MAPFEnv) -> np.ndarray:
-    """Flat-cell offset of each action on the environment's padded grid."""
-    return env.grid.action_offsets()
-
-
 class MirrorObserver:
     """Observations of each agent standing at a given cell of its own mirror world."""
 
@@ -45,7 +40,7 @@ class MirrorObserver:
             flat = np.ravel_multi_index(tuple((delta[inside] + self.radius).T), (side,) * env.config.dim)
             agents_ch = obs.view[:, 1].reshape(len(cells), -1)
             agents_ch[moved[inside], flat] = 0
-            offs = action_offsets(env)
+            offs = env.grid.action_offsets()
             back = (cells[moved, None] + offs[None, :]) == real[moved, None]
             rows, acts = np.nonzero(back)
             obs.valid[moved[rows], acts] = 1
@@ -103,6 +98,6 @@ def predict_cells(net: PrimalNet, envs: list[MAPFEnv], mirrors: list[MirrorObser
         h = res.state
         actions = select_actions(res.logits.float(), valid, greedy, generator).cpu().numpy()
         for e, env in enumerate(envs):
-            cells[e] = cells[e] + action_offsets(env)[actions[sizes[e]:sizes[e + 1]]]
+            cells[e] = cells[e] + env.grid.action_offsets()[actions[sizes[e]:sizes[e + 1]]]
             out[e][:, k] = cells[e]
     return out
