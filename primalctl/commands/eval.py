@@ -74,6 +74,9 @@ def eval_cmd(
     lacam_nodes: Annotated[int | None, _opt("With --shield lacam: configurations the search may generate per "
                                             "episode (one network evaluation each). \\[default: 2000]",
                                             INFERENCE)] = None,
+    lacam_refine: Annotated[int | None, _opt("With --shield lacam: rounds of large neighbourhood search that shorten "
+                                             "a plan found (each replans 8 agents around the others; 0: the first "
+                                             "plan as found). \\[default: 1000]", INFERENCE)] = None,
     sample: Annotated[bool | None, _opt("--sample draws each agent's preference order from the policy; --greedy "
                                         "ranks by probability. \\[default: --sample under a shield, --greedy "
                                         "with --shield none]", INFERENCE, "--sample/--greedy")] = None,
@@ -134,7 +137,7 @@ def eval_cmd(
                                            scen, suite, suite_max_size, suite_max_agents))
     plan_outputs(out, save_paths, animate, workers)
     factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample, bf16, heuristic, temperature,
-                                shield, lacam_nodes)
+                                shield, lacam_nodes, lacam_refine)
     if note:
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None

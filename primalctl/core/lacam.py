@@ -9,8 +9,10 @@ in priority order goes to cell v", grown breadth first over the agents in priori
 cells). Each visit of a node generates its successor under its next constraint, so in the limit every successor of
 every configuration is tried: a solution is found whenever one exists within the node budget and step limit. As in
 LaCAM* (Okumura, IJCAI 2023), a configuration met again is put back on top of the search. The first solution found
-is returned (no refinement towards shorter plans). Veerapaneni et al. (ICAPS 2024) plan with a learned policy in
-LaCAM in the same way ("full-horizon" planning).
+is returned; ``refine`` then lowers its sum of costs by large neighbourhood search (``src/native/refine.cpp``:
+MAPF-LNS, Li et al., IJCAI 2021, as Okumura's "Engineering LaCAM*", AAMAS 2024, refines LaCAM's first solutions:
+groups of agents replanned by space-time A* around the others, kept only when cheaper). Veerapaneni et al.
+(ICAPS 2024) plan with a learned policy in LaCAM in the same way ("full-horizon" planning).
 
 A ranking policy takes part through ``preferences(env, obs, info)`` and, when it has memory (a recurrent network),
 ``memory()`` / ``recall(memory)``: each node keeps the memory its policy had after seeing it, and its successors
@@ -25,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from primalctl import _native
 from primalctl.core.env import MAPFEnv
 from primalctl.core.shield import PibtShield, constrained_actions, next_priority
 
@@ -53,6 +56,7 @@ class SearchResult:
     cells: np.ndarray
     solved: bool
     nodes: int  # configurations generated (each one policy evaluation)
+    refined: tuple[int, int] | None = None  # sum of costs before and after ``refine`` (None: not refined)
 
 
 class _Search:
@@ -137,3 +141,20 @@ def lacam(env: MAPFEnv, ranker: Any, shield: PibtShield, max_nodes: int, max_dep
     reset on the episode) gives PIBT's starting priorities. Without a solution, returns the path to the
     configuration with the most agents on their goals. ``env`` stands at the start again afterwards."""
     return _Search(env, ranker, shield, max_depth).run(max_nodes)
+
+
+REFINE_GROUP = 8  # agents replanned together in one round (Li et al. 2021's default neighbourhood size)
+
+
+def refine(env: MAPFEnv, result: SearchResult, rounds: int, seed: int, horizon: int) -> SearchResult:
+    """``result``'s plan with a sum of costs lowered by ``rounds`` rounds of large neighbourhood search (see the
+    module), its new paths ending within ``horizon`` steps; unsolved plans and ``rounds`` 0 come back as they are.
+    Deterministic for a given ``seed``; the refined plan is valid under the collision model by construction."""
+    if not result.solved or rounds == 0:
+        return result
+    horizon = max(horizon, len(result.cells) - 1)
+    plan, _, _, _, before, after = _native.refine_plan(env.grid.blocked, env.grid.pad,
+                                                       np.ascontiguousarray(result.cells, dtype=np.int64),
+                                                       np.ascontiguousarray(env.goal_cells, dtype=np.int64),
+                                                       env.goal_distances(), horizon, rounds, REFINE_GROUP, seed)
+    return SearchResult(np.asarray(plan), True, result.nodes, (int(before), int(after)))

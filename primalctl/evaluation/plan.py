@@ -24,11 +24,14 @@ def plan_outputs(out: Path, save_paths: Path | None, animate: int, workers: int)
 
 
 LACAM_NODES = 2000  # configurations a LaCAM search may generate per episode, unless --lacam-nodes says otherwise
+LACAM_REFINE = 1000  # rounds of large neighbourhood search on a plan LaCAM found (docs/results.md: why)
+MAX_REFINE = 1_000_000
 DEFAULT_SHIELD = "lacam"  # for the model and PIBT (docs/results.md: why)
 
 
-def _check_shield(kind: str, shield: str | None, lacam_nodes: int | None) -> tuple[str, int]:
-    """The shield and LaCAM budget to use (defaults filled in), or a one-line error."""
+def _check_shield(kind: str, shield: str | None, lacam_nodes: int | None,
+                  lacam_refine: int | None = None) -> tuple[str, int, int]:
+    """The shield and LaCAM budgets to use (defaults filled in), or a one-line error."""
     from primalctl.core.shield import SHIELDS
 
     if shield is not None and shield not in SHIELDS:
@@ -44,13 +47,19 @@ def _check_shield(kind: str, shield: str | None, lacam_nodes: int | None) -> tup
         raise EvaluationError("--lacam-nodes sets the budget of --shield lacam; add --shield lacam")
     if lacam_nodes is not None and lacam_nodes < 1:
         raise EvaluationError(f"--lacam-nodes {lacam_nodes} must be at least 1 (default {LACAM_NODES})")
-    return shield, lacam_nodes or LACAM_NODES
+    if lacam_refine is not None and shield != "lacam":
+        raise EvaluationError("--lacam-refine refines the plans of --shield lacam; add --shield lacam")
+    if lacam_refine is not None and not 0 <= lacam_refine <= MAX_REFINE:
+        raise EvaluationError(f"--lacam-refine {lacam_refine} must be between 0 (off) and {MAX_REFINE:,} rounds "
+                              f"(default {LACAM_REFINE})")
+    refine = (LACAM_REFINE if lacam_refine is None else lacam_refine) if shield == "lacam" else 0
+    return shield, lacam_nodes or LACAM_NODES, refine
 
 
 def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred_step: int, device: str,
                sample: bool | None = None, bf16: bool = False, heuristic: bool | None = None,
-               temperature: float = 1.0, shield: str | None = None,
-               lacam_nodes: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
+               temperature: float = 1.0, shield: str | None = None, lacam_nodes: int | None = None,
+               lacam_refine: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
     """The policy's factory (for worker processes) and the policy built once here (fails fast). None takes the
     default: ``shield`` LaCAM for the model and PIBT, none for the shortest-path baseline; ``heuristic`` the shipped
     2D model with heuristic channels (there is none in 3D; with ``checkpoint``: whatever it observes); ``sample``
@@ -59,13 +68,13 @@ def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred
     if len(dims) > 1:
         raise EvaluationError("the worlds mix 2D and 3D; evaluate one dimension at a time")
     return policy_for_dim(kind, dims[0], checkpoint, pred_step, device, sample, bf16, heuristic, temperature, shield,
-                          lacam_nodes)
+                          lacam_nodes, lacam_refine)
 
 
 def policy_for_dim(kind: str, dim: int, checkpoint: Path | None, pred_step: int, device: str,
                    sample: bool | None = None, bf16: bool = False, heuristic: bool | None = None,
-                   temperature: float = 1.0, shield: str | None = None,
-                   lacam_nodes: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
+                   temperature: float = 1.0, shield: str | None = None, lacam_nodes: int | None = None,
+                   lacam_refine: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
     """``policy_for`` for worlds of dimension ``dim`` (the demo's way to eval's default inference)."""
     if pred_step < 0:
         raise EvaluationError(f"--pred-step {pred_step} must be 0 (PRIMAL) or more (PRIMALc)")
@@ -75,7 +84,7 @@ def policy_for_dim(kind: str, dim: int, checkpoint: Path | None, pred_step: int,
             raise EvaluationError(f"{flag} is for --policy model, not {kind}")
     if not temperature > 0:
         raise EvaluationError(f"--temperature {temperature} must be above 0 (1: the policy's own probabilities)")
-    shield, lacam_nodes = _check_shield(kind, shield, lacam_nodes)
+    shield, lacam_nodes, lacam_refine = _check_shield(kind, shield, lacam_nodes, lacam_refine)
     model = kind == "model"
     sample = model and (shield != "none" if sample is None else sample)
     heuristic = model and (dim == 2 and checkpoint is None if heuristic is None else heuristic)
@@ -84,5 +93,6 @@ def policy_for_dim(kind: str, dim: int, checkpoint: Path | None, pred_step: int,
                               "(greedy ranks have no temperature)")
     factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dim,
                              pred_step=pred_step, device=device, sample=sample, bf16=bf16, heuristic=heuristic,
-                             temperature=temperature, shield=shield, lacam_nodes=lacam_nodes)
+                             temperature=temperature, shield=shield, lacam_nodes=lacam_nodes,
+                             lacam_refine=lacam_refine)
     return factory, factory()

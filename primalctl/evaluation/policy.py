@@ -135,9 +135,9 @@ def shortest_path_policy() -> BatchPolicy:
     return ShortestPathBaseline()
 
 
-def pibt_policy(shield: str = "lacam", lacam_nodes: int = 2000) -> BatchPolicy:
+def pibt_policy(shield: str = "lacam", lacam_nodes: int = 2000, lacam_refine: int = 0) -> BatchPolicy:
     """PIBT: shortest-path preferences under the collision shield, no network (LaCAM with them: 'lacam')."""
-    return shielded(DistanceRanker(), shield, lacam_nodes, "PIBT (shortest-path preferences)")
+    return shielded(DistanceRanker(), shield, lacam_nodes, "PIBT (shortest-path preferences)", lacam_refine)
 
 
 def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
@@ -146,7 +146,7 @@ def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
 
 def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool,
                  bf16: bool = False, heuristic: bool = False, temperature: float = 1.0, shield: str = "lacam",
-                 lacam_nodes: int = 0) -> BatchPolicy:
+                 lacam_nodes: int = 0, lacam_refine: int = 0) -> BatchPolicy:
     """The trained model (``primalctl.models.policy.load_policy``; checkpoint None: the shipped one, ``heuristic``:
     the one with heuristic channels) under ``shield``: 'pibt' or 'lacam' (its preferences, distance first:
     ``DistanceGuided``), or 'none' (its own first choice; refused moves stay, PRIMAL's protocol)."""
@@ -168,7 +168,9 @@ def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, 
         first = (str(exc).splitlines() or [""])[0]
         raise EvaluationError(f"checkpoint {path or '(shipped)'} cannot be loaded ({type(exc).__name__}: {first}); "
                               "give a checkpoint written by `primalctl train`") from None
-    return model if shield == "none" else shielded(DistanceGuided(model), shield, lacam_nodes, model.name)
+    if shield == "none":
+        return model
+    return shielded(DistanceGuided(model), shield, lacam_nodes, model.name, lacam_refine)
 
 
 POLICIES = {"model": model_policy, "pibt": pibt_policy, "shortest-path": shortest_path_policy}
@@ -176,8 +178,9 @@ POLICIES = {"model": model_policy, "pibt": pibt_policy, "shortest-path": shortes
 
 def policy_factory(kind: str, **kwargs: Any) -> PolicyFactory:
     """The factory of ``--policy KIND`` (``model`` takes checkpoint, dim, pred_step, device, sample, bf16,
-    heuristic, temperature, shield, lacam_nodes; ``pibt`` shield and lacam_nodes; ``shortest-path`` nothing)."""
+    heuristic, temperature, shield, lacam_nodes, lacam_refine; ``pibt`` shield, lacam_nodes and lacam_refine;
+    ``shortest-path`` nothing)."""
     if kind not in POLICIES:
         raise EvaluationError(f"policy {kind!r} is not one of {', '.join(POLICIES)}")
-    keys = {"model": None, "pibt": ("shield", "lacam_nodes"), "shortest-path": ()}[kind]
+    keys = {"model": None, "pibt": ("shield", "lacam_nodes", "lacam_refine"), "shortest-path": ()}[kind]
     return PolicyFactory(POLICIES[kind], kwargs if keys is None else {k: kwargs[k] for k in keys if k in kwargs})

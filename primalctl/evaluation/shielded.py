@@ -13,7 +13,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from primalctl.core.env import MAPFEnv
-from primalctl.core.lacam import lacam
+from primalctl.core.lacam import lacam, refine
 from primalctl.core.shield import PibtShield, distance_first, distance_preferences, episode_seed
 
 
@@ -57,14 +57,19 @@ class Shielded:
 class Searched:
     """A ranking policy planning with LaCAM (``core.lacam``): at its first step of an episode it searches for a plan
     that brings the whole team home within the step limit (at most ``max_nodes`` configurations, each ranked by the
-    policy), then follows it (without a solution, its best partial plan, then it stays). The search's time counts
-    in the first step's time."""
+    policy), refines a plan found with ``refine`` rounds of large neighbourhood search
+    (``core.lacam.refine``), then follows it (without a solution, its best partial plan, then it stays). The search's
+    and the refinement's time count in the first step's time."""
 
     replace_invalid = False
 
-    def __init__(self, ranker: RankingPolicy, max_nodes: int, seed: int = 0, name: str | None = None) -> None:
+    def __init__(self, ranker: RankingPolicy, max_nodes: int, refine: int = 0, seed: int = 0,
+                 name: str | None = None) -> None:
         self.ranker = ranker
         self.max_nodes = max_nodes
+        self.refine = refine
+        self.seed = seed
+        self.refined: tuple[int, int] | None = None
         self.shield = PibtShield(seed)
         self.name = name or f"{ranker.name}, LaCAM"
         self.plan: np.ndarray | None = None
@@ -79,8 +84,10 @@ class Searched:
 
     def act(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
         if self.plan is None:
-            found = lacam(env, self.ranker, self.shield, self.max_nodes, env.config.max_steps - env.steps)
-            self.plan, self.nodes, self._start = found.cells, found.nodes, env.steps
+            horizon = env.config.max_steps - env.steps
+            found = lacam(env, self.ranker, self.shield, self.max_nodes, horizon)
+            found = refine(env, found, self.refine, episode_seed(self.seed + 2, env), horizon)
+            self.plan, self.nodes, self.refined, self._start = found.cells, found.nodes, found.refined, env.steps
         t = env.steps - self._start
         if t + 1 >= len(self.plan):
             return np.zeros(env.config.num_agents, dtype=np.int64)
@@ -123,10 +130,13 @@ class DistanceRanker:
         return distance_preferences(env, self._rng)
 
 
-def shielded(ranker: RankingPolicy, shield: str, lacam_nodes: int, name: str | None = None) -> Shielded | Searched:
-    """``ranker`` under ``shield``: 'pibt' (one step at a time) or 'lacam' (a search over whole plans)."""
+def shielded(ranker: RankingPolicy, shield: str, lacam_nodes: int, name: str | None = None,
+             lacam_refine: int = 0) -> Shielded | Searched:
+    """``ranker`` under ``shield``: 'pibt' (one step at a time) or 'lacam' (a search over whole plans, refined with
+    ``lacam_refine`` rounds of large neighbourhood search)."""
     if shield == "lacam":
-        return Searched(ranker, lacam_nodes, name=name and f"{name}, LaCAM")
+        suffix = f", LaCAM + LNS {lacam_refine}" if lacam_refine else ", LaCAM"
+        return Searched(ranker, lacam_nodes, lacam_refine, name=name and f"{name}{suffix}")
     return Shielded(ranker, name=name and f"{name}, PIBT shield")
 
 

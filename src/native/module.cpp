@@ -12,6 +12,7 @@
 #include "collision.hpp"
 #include "graph.hpp"
 #include "observe.hpp"
+#include "refine.hpp"
 #include "shield.hpp"
 
 namespace nb = nanobind;
@@ -247,6 +248,32 @@ nb::tuple pibt_shield_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int3
     return nb::make_tuple(s.calls, s.rejected, s.valid, s.swaps);
 }
 
+nb::tuple refine_plan_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> plan, Arr<const int64_t> goals,
+                         Arr<const int32_t> dist, int64_t horizon, int64_t rounds, int64_t group, uint64_t seed) {
+    Grid g = make_grid(blocked, pad);
+    const int64_t n = static_cast<int64_t>(goals.size());
+    if (n == 0 || plan.ndim() != 2 || static_cast<int64_t>(plan.shape(1)) != n || plan.shape(0) < 1)
+        throw std::invalid_argument("the plan must be (steps + 1, agents) cells");
+    require_cells(g, plan.data(), static_cast<int64_t>(plan.size()), "plan");
+    require_cells(g, goals.data(), n, "goals");
+    require_size(dist, n * g.volume, "distance maps");
+    if (rounds < 0 || group < 1) throw std::invalid_argument("rounds must be >= 0 and the group size >= 1");
+    const int64_t steps = static_cast<int64_t>(plan.shape(0)) - 1;
+    std::vector<int64_t> out;
+    int64_t out_steps = 0;
+    RefineStats s;
+    {
+        nb::gil_scoped_release release;
+        s = refine_plan(g, n, steps, plan.data(), goals.data(), dist.data(), horizon, rounds, group, seed, out,
+                        out_steps);
+    }
+    auto* data = new std::vector<int64_t>(std::move(out));
+    nb::capsule owner(data, [](void* p) noexcept { delete static_cast<std::vector<int64_t>*>(p); });
+    size_t shape[2] = {static_cast<size_t>(out_steps + 1), static_cast<size_t>(n)};
+    nb::ndarray<nb::numpy, int64_t, nb::ndim<2>> arr(data->data(), 2, shape, owner);
+    return nb::make_tuple(arr, s.rounds, s.improved, s.failed, s.cost_before, s.cost_after);
+}
+
 }  // namespace
 
 NB_MODULE(_native, m) {
@@ -267,6 +294,9 @@ NB_MODULE(_native, m) {
           nb::arg("prefs"), nb::arg("order"), nb::arg("reserved"), nb::arg("actions"), nb::arg("fixed").none() = nb::none(),
           nb::arg("dist").none() = nb::none(), nb::arg("goals").none() = nb::none(),
           "Collision-free actions from preference orders (PIBT under the model).");
+    m.def("refine_plan", &refine_plan_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("plan"), nb::arg("goals"),
+          nb::arg("dist"), nb::arg("horizon"), nb::arg("rounds"), nb::arg("group"), nb::arg("seed"),
+          "Lower a solved plan's sum of costs by large neighbourhood search (space-time A* around the others).");
     m.def("heuristic_views", &heuristic_views_py, "Fill the heuristic channels (moves on a shortest path to the goal).");
 #ifdef PRIMALCTL_WITH_EXPERT
     bind_expert(m);

@@ -148,6 +148,9 @@ def test_two_workers_give_the_same_results(tmp_path):
      "--lacam-nodes sets the budget of"),
     (["--agents", 4, "--size", 6, "--policy", "pibt", "--shield", "lacam", "--lacam-nodes", 0], "--lacam-nodes 0"),
     (["--agents", 4, "--size", 6, "--policy", "pibt", "--shield", "none"], "--policy pibt is shortest-path"),
+    (["--agents", 4, "--size", 6, "--policy", "pibt", "--shield", "pibt", "--lacam-refine", 1],
+     "--lacam-refine refines the plans of --shield lacam"),
+    (["--agents", 4, "--size", 6, "--policy", "pibt", "--lacam-refine", -1], "--lacam-refine -1 must be between"),
 ])
 def test_bad_input_gives_one_line(tmp_path, args, fragment):
     one_line_error(run_eval(*args, "--out", tmp_path / "e"), fragment)
@@ -186,8 +189,8 @@ def test_sampled_policy_says_so_in_its_name(tmp_path):
         assert res.exit_code == 0, res.output
         names[len(extra)] = json.loads((out / "results.json").read_text())[0]["policy"]
     model = "PRIMAL + heuristic channels (primal-2d-pred0-heuristic.pt"
-    assert names == {1: f"{model}), LaCAM", 0: f"{model}, sampled), LaCAM",
-                     2: f"{model}, sampled at temperature 0.5), LaCAM"}
+    assert names == {1: f"{model}), LaCAM + LNS 1000", 0: f"{model}, sampled), LaCAM + LNS 1000",
+                     2: f"{model}, sampled at temperature 0.5), LaCAM + LNS 1000"}
 
 
 def test_heuristic_flag_names_its_shipped_file_and_refuses_checkpoints_without_the_channels(tmp_path):
@@ -260,7 +263,7 @@ def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, mon
     ok(res)
     assert fake.calls == [(ckpt, 2, 2, "cpu", True, True, False, 0.5)]
     assert fake.channels == 4 + 2
-    assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model, LaCAM"
+    assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model, LaCAM + LNS 1000"
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--dim", "3",
                            "--out", str(tmp_path / "m3")]))
     assert fake.calls[-1] == (None, 3, 0, "auto", True, False, False, 1.0)  # sampled under the shield by default
@@ -302,7 +305,7 @@ def test_the_shield_works_with_workers_paths_animations_the_baseline_maps_and_da
                            "--episodes", "2", "--workers", workers, "--baseline", "odrm", "--animate", "1",
                            "--save-paths", str(paths), "--out", str(out)]))
     cell = json.loads((out / "results.json").read_text())[0]
-    assert cell["policy"].endswith("LaCAM" if shield == "lacam" else "PIBT shield"), cell["policy"]
+    assert cell["policy"].endswith("LaCAM + LNS 1000" if shield == "lacam" else "PIBT shield"), cell["policy"]
     assert cell["collisions_per_agent_step"] == 0 and cell["baseline_success_rate"] is not None
     assert (out / "animation.gif").exists() and count_episodes(paths) == 2
     episode = read_episode(paths, 1)
@@ -323,3 +326,22 @@ def test_save_paths_may_go_into_the_new_output_folder_but_not_a_missing_one(tmp_
                    "--save-paths", tmp_path / "missing" / "paths.h5")
     one_line_error(res, "folder")
     assert not (tmp_path / "b").exists()  # nothing written before the error
+
+
+def test_refinement_keeps_every_episode_s_success_and_never_raises_its_cost(tmp_path):
+    """--lacam-refine shortens plans LaCAM found and touches nothing else: episode by episode, the same worlds are
+    solved, at a sum of costs no higher, and lower somewhere on crowded worlds."""
+    import csv
+
+    rows = {}
+    for refine in ("0", "50"):
+        out = tmp_path / refine
+        ok(run_eval("--policy", "pibt", "--size", 10, "--density", 0.3, "--agents", 16, "--episodes", 8,
+                    "--seed", 3, "--lacam-refine", refine, "--out", out))
+        with (out / "episodes.csv").open() as f:
+            rows[refine] = list(csv.DictReader(f))
+    assert [r["success"] for r in rows["0"]] == [r["success"] for r in rows["50"]]
+    pairs = [(int(a["sum_of_costs"]), int(b["sum_of_costs"])) for a, b in zip(rows["0"], rows["50"], strict=True)
+             if a["success"] == "True"]
+    assert pairs and all(after <= before for before, after in pairs)
+    assert any(after < before for before, after in pairs)
