@@ -1,7 +1,7 @@
 """primalctl on MovingAI benchmark maps with their random scenarios, beside a classical solver (LaCAM).
 
     python benchmarks/movingai.py --maps DIR --lacam PATH/TO/lacam3/build/main --agents 100 200 300 500 \\
-        --out movingai.csv [--eval "pibt=--policy pibt" --eval "model=--heuristic"] [--time-limit 10]
+        --out movingai.csv [--eval "pibt=--policy pibt" --eval "model=--heuristic"] [--time-limit 10] [--star]
 
 For every ``NAME.map`` in DIR with a ``NAME-random-1.scen`` beside it and every team size that the scenario
 holds, it runs ``primalctl eval --map --scen --agents N`` once per ``--eval`` entry (a name and the options of
@@ -10,7 +10,8 @@ made for PRIMAL's random worlds), and the classical solver on the same instance,
 one CSV row per instance and solver: solved, sum of costs, makespan, seconds.
 
 The classical solver is not part of this repository and nothing here fetches or builds it: ``--lacam`` points
-at the binary of Kei18/lacam3 (``main``; run with ``--no-star``, its first solution, and ``-t`` seconds).
+at the binary of Kei18/lacam3 (``main``; run with ``--no-star``, its first solution, and ``-t`` seconds; with
+``--star`` also as LaCAM*, which refines its solution for the whole ``-t``).
 Its sum of costs is, as primalctl's, each agent's time of last arrival at its goal, summed; its solutions may
 contain rotation cycles, which primalctl's collision model refuses, so its figures are a reference for a
 slightly easier problem.
@@ -53,18 +54,21 @@ def run_primalctl(map_file: Path, scen: Path, agents: int, options: list[str], m
             "lb_sum": cell["mean_lb_sum"], "on_goal": cell["mean_on_goal_fraction"], "policy": cell["policy"]}
 
 
-def run_lacam(binary: Path, map_file: Path, scen: Path, agents: int, time_limit: int) -> dict:
+def run_lacam(binary: Path, map_file: Path, scen: Path, agents: int, time_limit: int, star: bool = False) -> dict:
+    """lacam3 on one instance: its first solution (``--no-star``), or with ``star`` LaCAM*, refining until the
+    time limit (or until it proves its solution optimal)."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "result.txt"
         t0 = time.perf_counter()
         subprocess.run([str(binary), "-m", str(map_file), "-i", str(scen), "-N", str(agents), "-t", str(time_limit),
-                        "--no-star", "-o", str(out)], capture_output=True, text=True)
+                        *([] if star else ["--no-star"]), "-o", str(out)], capture_output=True, text=True)
         seconds = time.perf_counter() - t0
         fields = dict(re.findall(r"^(\w+)=(.*)$", out.read_text(), re.M)) if out.exists() else {}
     solved = fields.get("solved") == "1"
     return {"solved": solved, "sum_of_costs": int(fields["soc"]) if solved else None,
             "makespan": int(fields["makespan"]) if solved else None, "seconds": round(seconds, 2),
-            "lb_sum": int(fields["soc_lb"]) if "soc_lb" in fields else None, "on_goal": None, "policy": "LaCAM"}
+            "lb_sum": int(fields["soc_lb"]) if "soc_lb" in fields else None, "on_goal": None,
+            "policy": "LaCAM*" if star else "LaCAM"}
 
 
 def main() -> None:
@@ -75,6 +79,7 @@ def main() -> None:
     parser.add_argument("--eval", action="append", default=None, help="NAME=OPTIONS of primalctl eval (repeat)")
     parser.add_argument("--max-steps", type=int, default=2048)
     parser.add_argument("--time-limit", type=int, default=10, help="seconds for LaCAM (an integer)")
+    parser.add_argument("--star", action="store_true", help="also run LaCAM* (anytime, the whole time limit)")
     parser.add_argument("--out", type=Path, default=Path("movingai.csv"))
     args = parser.parse_args()
     if not args.lacam.is_file():
@@ -89,6 +94,8 @@ def main() -> None:
             if agents > scen_lines(scen):
                 continue
             results = {"LaCAM": run_lacam(args.lacam, map_file, scen, agents, args.time_limit)}
+            if args.star:
+                results["LaCAM*"] = run_lacam(args.lacam, map_file, scen, agents, args.time_limit, star=True)
             for name, options in evals:
                 results[name] = run_primalctl(map_file, scen, agents, options.split(), args.max_steps)
             for name, r in results.items():
