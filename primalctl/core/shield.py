@@ -114,7 +114,7 @@ def distance_preferences(env: MAPFEnv, rng: np.random.Generator) -> np.ndarray:
     """(N, A) every agent's actions ranked by the distance from their target cell to its goal, nearest first;
     ties broken at random by ``rng``; moves into walls or cells from which the goal is unreachable last."""
     moves = env.grid.action_offsets().size
-    d = _move_distances(env, np.broadcast_to(np.arange(moves), (env.config.num_agents, moves)))
+    d = move_distances(env, np.broadcast_to(np.arange(moves), (env.config.num_agents, moves)))
     key = d + 0.5 * rng.random(d.shape)  # distances are integers: the noise only orders ties
     return np.argsort(key, axis=1)
 
@@ -125,13 +125,13 @@ def distance_first(env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:
     walls or cut-off cells come last. With the shield this keeps PIBT's progress rule: the agent of highest priority
     always takes a step along a shortest path when one is free."""
     prefs = np.asarray(preferences, dtype=np.int64)
-    d = _move_distances(env, np.maximum(prefs, 0))
+    d = move_distances(env, np.maximum(prefs, 0))
     d[prefs < 0] = np.inf
     return np.take_along_axis(prefs, np.argsort(d, axis=1, kind="stable"), axis=1)
 
 
 
-def _move_distances(env: MAPFEnv, actions: np.ndarray) -> np.ndarray:
+def move_distances(env: MAPFEnv, actions: np.ndarray) -> np.ndarray:
     """(N, K) float: the distance from the cell each of an agent's ``actions`` (N, K) leads to, to the agent's
     goal; inf for walls and cells cut off from it."""
     targets = env.occ.cells[:, None] + env.grid.action_offsets()[actions]

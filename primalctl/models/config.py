@@ -204,6 +204,16 @@ class TrainConfig:
     # keeps the tie-breaks of the state the plan was made from) or "every_step" (each label a function of the
     # state alone, at one expert search per step)
     dagger_replan: Literal["on_deviation", "every_step"] = "on_deviation"
+    # how the policy acts in DAgger episodes: "none", its own (sampled or greedy) choice, refused moves staying
+    # (PRIMAL's protocol); "pibt", through the collision shield as `eval --shield pibt` acts (its preference
+    # order, sampled or greedy, re-ordered distance first, then PIBT), so that the expert labels the states a
+    # shielded team reaches. The labels are the expert's moves either way
+    dagger_shield: Literal["none", "pibt"] = "none"
+    # the imitation loss: "ce", cross-entropy on the expert's move (PRIMAL; il_focal_gamma applies); "listwise",
+    # a Plackett-Luce likelihood of a whole ranking (ListMLE, Xia et al. 2008): the expert's move first, then the
+    # other moves by the distance of their target cell to the agent's goal (nearest first), moves into walls left
+    # out. The shield uses the whole order, not only the first choice
+    il_loss: Literal["ce", "listwise"] = "ce"
     # focusing exponent of the imitation loss (focal loss, Lin et al. 2017): -(1 - p)^gamma log p, with p the
     # probability of the expert's action. 0 is plain cross-entropy (PRIMAL); larger values weigh the labels
     # the network still gets wrong (rare "give way" moves) above the many it already predicts
@@ -286,6 +296,10 @@ class TrainConfig:
     def _check_imitation(self) -> list[str]:
         p = [f"{k}: {getattr(self, k)} must be in [0, 1]" for k in ("il_prob", "dagger_greedy")
              if not 0 <= getattr(self, k) <= 1]
+        if self.dagger_shield != "none" and self.il_mode != "dagger":
+            p.append(f"dagger_shield: {self.dagger_shield} shields the policy's DAgger episodes; set il_mode: dagger")
+        if self.il_loss == "listwise" and self.il_focal_gamma:
+            p.append("il_focal_gamma: focuses the cross-entropy loss; with il_loss: listwise leave it at 0")
         if self.expert_fallback_inflation != 0 and self.expert_fallback_inflation < 1:
             p.append(f"expert_fallback_inflation: {self.expert_fallback_inflation} must be 0 (off) or at least 1")
         return p

@@ -7,7 +7,8 @@ action was drawn from (drawing among valid actions but scoring the full softmax 
 invalid actions and collapses the policy). Every step: the
 valid-action loss (binary cross-entropy between sigmoid(policy logits) and the valid mask, summed over the
 actions as in eq. 8; eq. 10) and
-the blocking loss (eq. 9). Imitation steps: cross-entropy on the expert's action (optionally focal).
+the blocking loss (eq. 9). Imitation steps: cross-entropy on the expert's action (optionally focal), or with
+``il_loss: listwise`` the Plackett-Luce likelihood of a ranking led by it (``listwise_nll``).
 Means over real steps.
 """
 
@@ -34,6 +35,7 @@ class Batch:
     mask: torch.Tensor  # (T, B) 1 on real steps
     imitation: torch.Tensor  # (T, B) 1 on imitation steps
     state0: tuple[torch.Tensor, torch.Tensor]
+    ranks: torch.Tensor | None = None  # (T, B, A) long, -1 padded: the rankings taught (il_loss: listwise)
 
     @property
     def samples(self) -> int:
@@ -71,12 +73,20 @@ def make_batch(segs: list[Segment], gamma: float, device: torch.device) -> Batch
         m[: len(s)] = value
         return m
 
+    def ranks(s: Segment) -> np.ndarray:
+        out = np.full((t_max, len(s.actions[0]), s.valid[0].shape[1]), -1, dtype=np.int64)  # -1: nothing ranked
+        if len(s.ranks) == len(s):
+            out[: len(s)] = np.stack(s.ranks)
+        return out
+
+    listwise = any(s.ranks for s in segs)
     return Batch(
         view=cat(lambda s: _pad(s.view, t_max)).float(),
         goal=cat(lambda s: _pad(s.goal, t_max)),
         valid=cat(lambda s: _pad(s.valid, t_max)).float(),
         blocking=cat(lambda s: _pad(s.blocking, t_max)),
         actions=cat(lambda s: _pad(s.actions, t_max)).long(),
+        ranks=cat(ranks).long() if listwise else None,
         returns=cat(lambda s: _pad(list(_returns(s, gamma)), t_max)),
         mask=cat(lambda s: steps(s, 1.0)),
         imitation=cat(lambda s: steps(s, 1.0 if s.imitation else 0.0)),
@@ -92,6 +102,28 @@ def _mean(x: torch.Tensor, m: torch.Tensor) -> torch.Tensor:
 def _focus(logp: torch.Tensor, gamma: float) -> torch.Tensor | float:
     """Focal loss's modulating factor (1 - p)^gamma (1 when gamma is 0), differentiated through as in the paper."""
     return 1.0 if gamma == 0 else (1.0 - logp.exp()).clamp(min=0.0) ** gamma
+
+
+def listwise_nll(logits: torch.Tensor, ranks: torch.Tensor) -> torch.Tensor:
+    """(B,) the negative log-likelihood of each row's ranking ``ranks`` (B, A: actions best first, -1 after the
+    last) under the Plackett-Luce model of ``logits`` (ListMLE): the sum over positions k of -log softmax over
+    the actions not yet ranked, taken at the k-th one. Actions that no ranking names are left out of every
+    softmax; a row without any ranked action costs 0."""
+    listed = (F.one_hot(ranks.clamp(min=0), logits.shape[1]).bool() & (ranks >= 0)[..., None]).any(1)
+    left = logits.masked_fill(~listed, float("-inf"))
+    nll = torch.zeros(logits.shape[0], device=logits.device, dtype=logits.dtype)
+    rows = torch.arange(logits.shape[0], device=logits.device)
+    for k in range(ranks.shape[1]):
+        pick = ranks[:, k]
+        on = pick >= 0
+        if not on.any():
+            break
+        lse = torch.logsumexp(left, dim=1)
+        chosen = left[rows, pick.clamp(min=0)]
+        nll = nll + torch.where(on, lse - chosen, torch.zeros_like(nll))
+        left = left.clone()
+        left[rows[on], pick[on]] = float("-inf")
+    return nll
 
 
 def compute_losses(model: torch.nn.Module, batch: Batch, cfg: TrainConfig,
@@ -126,7 +158,9 @@ def compute_losses(model: torch.nn.Module, batch: Batch, cfg: TrainConfig,
             out.logits, batch.valid.flatten(0, 1), reduction="none").sum(1), mask),
         "blocking": _mean(F.binary_cross_entropy_with_logits(
             out.blocking, batch.blocking.flatten(), reduction="none"), mask),
-        "imitation": _mean(-logp_il * _focus(logp_il, cfg.il_focal_gamma), il),
+        "imitation": (_mean(listwise_nll(out.logits.float(), batch.ranks.flatten(0, 1)), il)
+                      if cfg.il_loss == "listwise" and batch.ranks is not None
+                      else _mean(-logp_il * _focus(logp_il, cfg.il_focal_gamma), il)),
     }
     actor = 0.0 if critic_only else losses["policy"] - w.entropy * losses["entropy"]
     losses["total"] = (actor + w.value * losses["value"]

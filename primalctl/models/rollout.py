@@ -18,10 +18,11 @@ import torch
 
 from primalctl.config import to_dict
 from primalctl.core.env import MAPFEnv
+from primalctl.core.shield import PibtShield, distance_first, move_distances
 from primalctl.expert import solve_world
 from primalctl.models.actor import State, TeamActor
 from primalctl.models.config import TrainConfig
-from primalctl.models.prediction import select_actions, to_tensors
+from primalctl.models.prediction import rank_actions, select_actions, to_tensors
 from primalctl.models.worlds import WorldSource, paths_to_actions
 
 
@@ -34,6 +35,7 @@ class Segment:
     valid: list[np.ndarray] = field(default_factory=list)
     blocking: list[np.ndarray] = field(default_factory=list)
     actions: list[np.ndarray] = field(default_factory=list)
+    ranks: list[np.ndarray] = field(default_factory=list)  # (N, A) the ranking taught per step (il_loss: listwise)
     rewards: list[np.ndarray] = field(default_factory=list)
     terminal: bool = False
     bootstrap: np.ndarray | None = None  # V(s_T) per agent (zeros when terminal)
@@ -104,6 +106,17 @@ class ExpertLabeller:
         return np.where(valid[np.arange(len(actions)), actions], actions, 0)
 
 
+def teaching_ranks(env: MAPFEnv, labels: np.ndarray) -> np.ndarray:
+    """(N, A) the ranking ``il_loss: listwise`` teaches for the state ``env`` is in (before its step): each agent's
+    label first, then its other moves by the distance of their target cell to its goal, nearest first (ties by
+    action index), then -1 for moves into walls or cells cut off from the goal, which the ranking leaves out."""
+    moves = env.grid.action_offsets().size
+    d = move_distances(env, np.broadcast_to(np.arange(moves), (env.config.num_agents, moves))).copy()
+    d[np.arange(len(labels)), labels] = -1.0  # the label first, whatever its distance
+    order = np.argsort(d, axis=1, kind="stable")
+    return np.where(np.isinf(np.take_along_axis(d, order, axis=1)), -1, order)
+
+
 @dataclass
 class Slot:
     """One worker: its environment, current episode and recurrent state."""
@@ -114,6 +127,7 @@ class Slot:
     expert_paths: np.ndarray | None = None
     labeller: ExpertLabeller | None = None  # DAgger imitation episodes
     greedy: bool = False  # a DAgger episode acted greedily
+    shield: PibtShield | None = None  # dagger_shield: pibt
     state: State | None = None
     t: int = 0
     reward: float = 0.0
@@ -148,6 +162,10 @@ class Collector:
                                        self.cfg.dagger_replan == "every_step",
                                        self.cfg.expert_fallback_inflation) if dagger else None
         slot.greedy = dagger and bool(self.rng.random() < self.cfg.dagger_greedy)
+        slot.shield = None
+        if dagger and self.cfg.dagger_shield == "pibt":
+            slot.shield = PibtShield(int(self.rng.integers(2**31)))
+            slot.shield.reset(slot.env)
         slot.expert_paths = demo[1] if demo else None
         slot.expert = paths_to_actions(demo[1]) if demo else None
         slot.state = self.actor.initial_state(world.num_agents)
@@ -227,7 +245,10 @@ class Collector:
                     ended.append(i)
                     continue
                 actions = step.actions[lo:hi]
-                if slot.greedy:
+                if slot.shield is not None:  # as eval's PIBT shield acts: ranks, distance first, then PIBT
+                    prefs = rank_actions(step.out.logits[lo:hi].float(), slot.greedy, self.actor.generator)
+                    actions = slot.shield(slot.env, distance_first(slot.env, prefs.cpu().numpy()))
+                elif slot.greedy:
                     valid = torch.from_numpy(step.valid[lo:hi]).to(step.out.logits.device)
                     actions = select_actions(step.out.logits[lo:hi].float(), valid, True, None).cpu().numpy()
             else:
@@ -239,6 +260,8 @@ class Collector:
             seg.valid.append(step.valid[lo:hi])
             seg.blocking.append(info["blocking"].astype(np.float32))
             seg.actions.append(np.asarray(actions if label is None else label, dtype=np.int64))
+            if self.cfg.il_loss == "listwise" and slot.imitation:
+                seg.ranks.append(teaching_ranks(slot.env, seg.actions[-1]))
             seg.rewards.append(info["rewards"])
             slot.state = (h[:, lo:hi], c[:, lo:hi])
             slot.t += 1
