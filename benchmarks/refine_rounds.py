@@ -20,10 +20,9 @@ import statistics
 import time
 from pathlib import Path
 
-import numpy as np
-
 from primalctl.core.env import MAPFEnv
 from primalctl.core.lacam import lacam, refine
+from primalctl.core.paths import costs
 from primalctl.core.shield import episode_seed
 from primalctl.evaluation.metrics import lower_bounds
 from primalctl.evaluation.plan import policy_for_dim
@@ -61,7 +60,8 @@ def main() -> None:
                                lacam_refine=0)
     trained = policy.env_kwargs() if hasattr(policy, "env_kwargs") else {}
     rows = []
-    for label, cw in sources(args):
+    worlds = sources(args)
+    for label, cw in worlds:
         for k, world in enumerate(cw.worlds):
             env = MAPFEnv(world=world, max_steps=cw.cell.max_steps, copy_obs=False, **trained)
             env.reset(options={"world": world})
@@ -73,15 +73,14 @@ def main() -> None:
                 print(f"{label} world {k}: LaCAM found no plan, skipped")
                 continue
             lb = lower_bounds(world)[0]
+            first = costs(env.grid.positions(found.cells), world.goals)[0]
             for r in args.rounds:
                 t0 = time.perf_counter()
                 ref = refine(env, found, r, episode_seed(2, env), cw.cell.max_steps)
                 seconds = time.perf_counter() - t0
-                before, after = ref.refined or (None, None)
-                soc = after if after is not None else _soc(env, found.cells)
-                rows.append({"worlds": label, "world": k, "rounds": r, "sum_of_costs": soc,
-                             "first_plan": _soc(env, found.cells), "lower_bound": lb, "refine_s": round(seconds, 4),
-                             "search_s": round(search, 3)})
+                rows.append({"worlds": label, "world": k, "rounds": r,
+                             "sum_of_costs": ref.refined[1] if ref.refined else first, "first_plan": first,
+                             "lower_bound": lb, "refine_s": round(seconds, 4), "search_s": round(search, 3)})
             print(f"{label} world {k}: " + ", ".join(f"{row['rounds']}: {row['sum_of_costs']}"
                                                     for row in rows if row["worlds"] == label and row["world"] == k),
                   flush=True)
@@ -90,7 +89,7 @@ def main() -> None:
         w.writeheader()
         w.writerows(rows)
     print(f"\n{'worlds':28} {'rounds':>12} {'SoC / first':>11} {'SoC / LB':>9} {'refine s':>9}")
-    for label, _ in sources(args):
+    for label, _ in worlds:
         for r in args.rounds:
             sel = [row for row in rows if row["worlds"] == label and row["rounds"] == r]
             if not sel:
@@ -99,13 +98,6 @@ def main() -> None:
             lbr = statistics.mean(row["sum_of_costs"] / row["lower_bound"] for row in sel)
             seconds = statistics.median(row["refine_s"] for row in sel)
             print(f"{label:28} {r:12d} {first:11.3f} {lbr:9.3f} {seconds:9.3f}")
-
-
-def _soc(env: MAPFEnv, cells: np.ndarray) -> int:
-    """Each agent's time of last arrival at its goal, summed."""
-    off = cells != env.goal_cells[None]
-    last = np.where(off.any(axis=0), len(cells) - np.argmax(off[::-1], axis=0), 0)
-    return int(last.sum())
 
 
 if __name__ == "__main__":

@@ -113,8 +113,7 @@ class PibtShield:
 def distance_preferences(env: MAPFEnv, rng: np.random.Generator) -> np.ndarray:
     """(N, A) every agent's actions ranked by the distance from their target cell to its goal, nearest first;
     ties broken at random by ``rng``; moves into walls or cells from which the goal is unreachable last."""
-    moves = env.grid.action_offsets().size
-    d = move_distances(env, np.broadcast_to(np.arange(moves), (env.config.num_agents, moves)))
+    d = move_distances(env)
     key = d + 0.5 * rng.random(d.shape)  # distances are integers: the noise only orders ties
     return np.argsort(key, axis=1)
 
@@ -131,9 +130,12 @@ def distance_first(env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:
 
 
 
-def move_distances(env: MAPFEnv, actions: np.ndarray) -> np.ndarray:
-    """(N, K) float: the distance from the cell each of an agent's ``actions`` (N, K) leads to, to the agent's
-    goal; inf for walls and cells cut off from it."""
+def move_distances(env: MAPFEnv, actions: np.ndarray | None = None) -> np.ndarray:
+    """(N, K) float: the distance from the cell each of an agent's ``actions`` (N, K; None: every action, K = A)
+    leads to, to the agent's goal; inf for walls and cells cut off from it."""
+    if actions is None:
+        moves = env.grid.action_offsets().size
+        actions = np.broadcast_to(np.arange(moves), (env.config.num_agents, moves))
     targets = env.occ.cells[:, None] + env.grid.action_offsets()[actions]
     d = env.goal_distances()[np.arange(env.config.num_agents)[:, None], targets].astype(np.float64)
     d[d < 0] = np.inf

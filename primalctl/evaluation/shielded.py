@@ -69,7 +69,6 @@ class Searched:
         self.max_nodes = max_nodes
         self.refine = refine
         self.seed = seed
-        self.refined: tuple[int, int] | None = None
         self.shield = PibtShield(seed)
         self.name = name or f"{ranker.name}, LaCAM"
         self.plan: np.ndarray | None = None
@@ -87,7 +86,7 @@ class Searched:
             horizon = env.config.max_steps - env.steps
             found = lacam(env, self.ranker, self.shield, self.max_nodes, horizon)
             found = refine(env, found, self.refine, episode_seed(self.seed + 2, env), horizon)
-            self.plan, self.nodes, self.refined, self._start = found.cells, found.nodes, found.refined, env.steps
+            self.plan, self.nodes, self._start = found.cells, found.nodes, env.steps
         t = env.steps - self._start
         if t + 1 >= len(self.plan):
             return np.zeros(env.config.num_agents, dtype=np.int64)

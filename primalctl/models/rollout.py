@@ -110,8 +110,7 @@ def teaching_ranks(env: MAPFEnv, labels: np.ndarray) -> np.ndarray:
     """(N, A) the ranking ``il_loss: listwise`` teaches for the state ``env`` is in (before its step): each agent's
     label first, then its other moves by the distance of their target cell to its goal, nearest first (ties by
     action index), then -1 for moves into walls or cells cut off from the goal, which the ranking leaves out."""
-    moves = env.grid.action_offsets().size
-    d = move_distances(env, np.broadcast_to(np.arange(moves), (env.config.num_agents, moves))).copy()
+    d = move_distances(env)
     d[np.arange(len(labels)), labels] = -1.0  # the label first, whatever its distance
     order = np.argsort(d, axis=1, kind="stable")
     return np.where(np.isinf(np.take_along_axis(d, order, axis=1)), -1, order)

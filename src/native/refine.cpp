@@ -1,7 +1,6 @@
 #include "refine.hpp"
 
 #include <algorithm>
-#include <queue>
 #include <random>
 #include <set>
 #include <stdexcept>
