@@ -1,5 +1,6 @@
 """Where the shipped models live (``primalctl/models/shipped/primal-<dim>d-pred<N>.pt``, and
-``primal-<dim>d-pred<N>-heuristic.pt`` for those trained with heuristic channels), without importing torch."""
+``primal-<dim>d-pred<N>-heuristic.pt`` for those trained with heuristic channels, ``...-view<V>.pt`` for a view
+side other than the default one of their kind), without importing torch."""
 
 from __future__ import annotations
 
@@ -8,5 +9,6 @@ from pathlib import Path
 SHIPPED_DIR = Path(__file__).resolve().parent / "models" / "shipped"
 
 
-def shipped_model_path(dim: int, pred_step: int, heuristic: bool = False) -> Path:
-    return SHIPPED_DIR / f"primal-{dim}d-pred{pred_step}{'-heuristic' if heuristic else ''}.pt"
+def shipped_model_path(dim: int, pred_step: int, heuristic: bool = False, view: int | None = None) -> Path:
+    return SHIPPED_DIR / (f"primal-{dim}d-pred{pred_step}{'-heuristic' if heuristic else ''}"
+                          f"{f'-view{view}' if view else ''}.pt")

@@ -60,12 +60,12 @@ def run_train_bench(device: str = "cpu", updates: int = 3, quick: bool = False,
 
 def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density: float, steps: int,
               device: torch.device, seed: int = 0, bf16: bool = False, heuristic: bool = False,
-              shield: bool = False) -> dict[str, Any]:
+              shield: bool = False, view: int | None = None) -> dict[str, Any]:
     """One whole environment step per timing: the network's preferences (or actions), the PIBT shield turning
     them into moves when ``shield`` (timed on its own), and the environment's step with its observations. Every
     agent is encoded in every step (the worst case; ``eval`` encodes only agents whose view changed)."""
     cfg = load_config(TrainConfig, {"dim": dim, "pred_step": pred, "model": {"preset": preset},
-                                    "world": {"heuristic": heuristic}})
+                                    "world": {"heuristic": heuristic, **({"view_size": view} if view else {})}})
     net = build_network(spec_of(cfg), ModelConfig(preset))
     policy = ModelPolicy(net, cfg, device, bf16=bf16)
     ranker, guard = DistanceGuided(policy), PibtShield(seed)
@@ -96,7 +96,7 @@ def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density:
         act_times.append(t1 - t0)
         shield_times.append(t2 - t1)
     times, act_times, shield_times = times[1:], act_times[1:], shield_times[1:]  # the first step warms up
-    return {"dim": dim, "preset": preset, "pred_step": pred, "heuristic": heuristic,
+    return {"dim": dim, "preset": preset, "pred_step": pred, "heuristic": heuristic, "view": cfg.world.view_size,
             "precision": "bf16" if bf16 else "fp32", "shield": "pibt" if shield else "none", "agents": agents,
             "world": f"{size}^{dim} d{density}", "parameters": count_parameters(net),
             "ms_per_step": 1e3 * statistics.median(times), "inference_ms": 1e3 * statistics.median(act_times),
@@ -107,19 +107,21 @@ def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density:
 def run_eval_bench(device: str = "cpu", agents: int = 1000, steps: int = 10, quick: bool = False) -> dict[str, Any]:
     dev = pick_device(device)
     # (dim, preset, pred_step, heuristic channels, shield): the small models with PRIMAL's observation and with the
-    # heuristic channels (world.heuristic), unshielded and under the PIBT shield, the paper-sized networks unshielded
-    cases = [(2, "small", 0, False, False), (2, "small", 0, False, True), (2, "small", 2, False, True),
-             (2, "small", 0, True, False), (2, "small", 0, True, True), (2, "small", 2, True, True),
-             (2, "paper", 0, False, False), (2, "paper", 2, False, False),
-             (3, "small", 0, False, False), (3, "small", 0, False, True), (3, "small", 2, False, True)]
+    # heuristic channels (world.heuristic), unshielded and under the PIBT shield, the paper-sized networks unshielded;
+    # the last field: the view side, None for the config's default (11, the paper's; the shipped 3D models see 7^3)
+    cases = [(2, "small", 0, False, False, None), (2, "small", 0, False, True, None), (2, "small", 2, False, True, None),
+             (2, "small", 0, True, False, None), (2, "small", 0, True, True, None), (2, "small", 2, True, True, None),
+             (2, "paper", 0, False, False, None), (2, "paper", 2, False, False, None),
+             (3, "small", 0, False, False, None), (3, "small", 0, False, True, None), (3, "small", 2, False, True, None),
+             (3, "small", 0, True, True, None), (3, "small", 2, True, True, None), (3, "small", 0, True, True, 7)]
     if quick:
         cases = cases[:2]
     bf16_ok = dev.type == "cuda" or torch.ops.mkldnn._is_mkldnn_bf16_supported()
     rows = []
-    for dim, preset, pred, heuristic, shield in cases:
+    for dim, preset, pred, heuristic, shield, view in cases:
         size, density = (160, 0.0) if dim == 2 else (32, 0.1)
         for bf16 in (False, True) if bf16_ok else (False,):
             rows.append(eval_case(dim, preset, pred, agents, size, density, steps, dev, bf16=bf16,
-                                  heuristic=heuristic, shield=shield))
+                                  heuristic=heuristic, shield=shield, view=view))
     return {"benchmark": "eval", **_meta(dev), "cases": rows,
             "budget_ms": {"small_pred0": 50, "small_pred2": 150, "shield": 5}}

@@ -133,11 +133,11 @@ def bench_eval(
     table = compact_table(f"bench eval: {agents} agents, {result['device']}, medians",
                           ["world", "network", "shield", "reset\nms", "step\nms", "net\nms", "shield\nms"], left=3)
     for r in result["cases"]:
-        net = f"{r['preset']} p{r['pred_step']}" + (" h" if r["heuristic"] else "") + (
+        net = f"{r['preset']} p{r['pred_step']}" + (" h" if r["heuristic"] else "") + f" v{r['view']}" + (
             " bf16" if r["precision"] == "bf16" else "")
         shield_ms = "-" if r["shield_ms"] is None else f"{r['shield_ms']:.2f}"
         table.add_row(r["world"], net, r["shield"], f"{r['reset_ms']:,.0f}", f"{r['ms_per_step']:,.1f}",
                       f"{r['inference_ms']:,.1f}", shield_ms)
     console.print(table)
-    console.print("network: preset, pred_step (p), heuristic channels (h); budgets: 50 ms per step (small p0), "
+    console.print("network: preset, pred_step (p), heuristic channels (h), view side (v); budgets: 50 ms per step (small p0), "
                   "150 ms (small p2), 5 ms for the shield")

@@ -67,6 +67,8 @@ def eval_cmd(
                                            "--checkpoint, --heuristic insists that it observes them. \\[default: "
                                            "heuristic in 2D, PRIMAL's observation in 3D]", POLICY,
                                            "--heuristic/--no-heuristic")] = None,
+    view: Annotated[int | None, _opt("The shipped model with this view side (3D: 7, or the paper's 11 with "
+                                     "--heuristic). \\[default: 7 in 3D, 11 in 2D]", POLICY)] = None,
     shield: Annotated[str | None, _opt("How preferences become moves: 'pibt' (the collision shield, one step at a "
                                        "time), 'lacam' (a LaCAM search over whole plans with the same shield), or "
                                        "'none' (each agent's first choice, refused moves stay: PRIMAL's protocol). "
@@ -137,7 +139,7 @@ def eval_cmd(
                                            scen, suite, suite_max_size, suite_max_agents))
     plan_outputs(out, save_paths, animate, workers)
     factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample, bf16, heuristic, temperature,
-                                shield, lacam_nodes, lacam_refine)
+                                shield, lacam_nodes, lacam_refine, view)
     if note:
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None

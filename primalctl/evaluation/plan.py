@@ -59,7 +59,7 @@ def _check_shield(kind: str, shield: str | None, lacam_nodes: int | None,
 def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred_step: int, device: str,
                sample: bool | None = None, bf16: bool = False, heuristic: bool | None = None,
                temperature: float = 1.0, shield: str | None = None, lacam_nodes: int | None = None,
-               lacam_refine: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
+               lacam_refine: int | None = None, view: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
     """The policy's factory (for worker processes) and the policy built once here (fails fast). None takes the
     default: ``shield`` LaCAM for the model and PIBT, none for the shortest-path baseline; ``heuristic`` the shipped
     2D model with heuristic channels (there is none in 3D; with ``checkpoint``: whatever it observes); ``sample``
@@ -68,20 +68,25 @@ def policy_for(kind: str, cells: list[CellWorlds], checkpoint: Path | None, pred
     if len(dims) > 1:
         raise EvaluationError("the worlds mix 2D and 3D; evaluate one dimension at a time")
     return policy_for_dim(kind, dims[0], checkpoint, pred_step, device, sample, bf16, heuristic, temperature, shield,
-                          lacam_nodes, lacam_refine)
+                          lacam_nodes, lacam_refine, view)
 
 
 def policy_for_dim(kind: str, dim: int, checkpoint: Path | None, pred_step: int, device: str,
                    sample: bool | None = None, bf16: bool = False, heuristic: bool | None = None,
                    temperature: float = 1.0, shield: str | None = None, lacam_nodes: int | None = None,
-                   lacam_refine: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
+                   lacam_refine: int | None = None, view: int | None = None) -> tuple[PolicyFactory, BatchPolicy]:
     """``policy_for`` for worlds of dimension ``dim`` (the demo's way to eval's default inference)."""
     if pred_step < 0:
         raise EvaluationError(f"--pred-step {pred_step} must be 0 (PRIMAL) or more (PRIMALc)")
     for flag, value in (("--checkpoint", checkpoint is not None), ("--heuristic", heuristic),
-                        ("--sample", sample), ("--temperature", temperature != 1.0)):
+                        ("--sample", sample), ("--temperature", temperature != 1.0), ("--view", view is not None)):
         if kind != "model" and value:
             raise EvaluationError(f"{flag} is for --policy model, not {kind}")
+    if view is not None and checkpoint is not None:
+        raise EvaluationError("--view picks a shipped model; a --checkpoint observes the view it was trained with: "
+                              "drop one of them")
+    if view is not None and not (view >= 3 and view % 2 == 1):
+        raise EvaluationError(f"--view {view} must be an odd side of at least 3 (the agent at its centre)")
     if not temperature > 0:
         raise EvaluationError(f"--temperature {temperature} must be above 0 (1: the policy's own probabilities)")
     shield, lacam_nodes, lacam_refine = _check_shield(kind, shield, lacam_nodes, lacam_refine)
@@ -94,5 +99,5 @@ def policy_for_dim(kind: str, dim: int, checkpoint: Path | None, pred_step: int,
     factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dim,
                              pred_step=pred_step, device=device, sample=sample, bf16=bf16, heuristic=heuristic,
                              temperature=temperature, shield=shield, lacam_nodes=lacam_nodes,
-                             lacam_refine=lacam_refine)
+                             lacam_refine=lacam_refine, **({"view": view} if view is not None else {}))
     return factory, factory()

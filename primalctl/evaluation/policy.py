@@ -126,7 +126,8 @@ class PolicyFactory:
         if self.fn is model_policy:
             path = kwargs.get("checkpoint")
             if path is None:
-                path = shipped_model_path(kwargs["dim"], kwargs["pred_step"], kwargs.get("heuristic", False))
+                path = shipped_model_path(kwargs["dim"], kwargs["pred_step"], kwargs.get("heuristic", False),
+                                          kwargs.get("view"))
             kwargs["checkpoint"] = file_digest(Path(path)) if Path(path).is_file() else str(path)
         return {"fn": f"{self.fn.__module__}.{self.fn.__qualname__}", "kwargs": kwargs}
 
@@ -146,7 +147,7 @@ def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
 
 def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool,
                  bf16: bool = False, heuristic: bool = False, temperature: float = 1.0, shield: str = "lacam",
-                 lacam_nodes: int = 0, lacam_refine: int = 0) -> BatchPolicy:
+                 lacam_nodes: int = 0, lacam_refine: int = 0, view: int | None = None) -> BatchPolicy:
     """The trained model (``primalctl.models.policy.load_policy``; checkpoint None: the shipped one, ``heuristic``:
     the one with heuristic channels) under ``shield``: 'pibt' or 'lacam' (its preferences, distance first:
     ``DistanceGuided``), or 'none' (its own first choice; refused moves stay, PRIMAL's protocol)."""
@@ -161,7 +162,7 @@ def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, 
                               "use --policy pibt or install primalctl with torch") from None
     try:
         model = load_policy(path, dim=dim, pred_step=pred_step, device=device, sample=sample, bf16=bf16,
-                            heuristic=heuristic, temperature=temperature)
+                            heuristic=heuristic, temperature=temperature, view=view)
     except PrimalError:
         raise
     except Exception as exc:  # a corrupt file surfaces as whatever its reader raises

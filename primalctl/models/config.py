@@ -240,8 +240,9 @@ class TrainConfig:
     # has them: a kept file costs no space until checkpoint.pt is next replaced)
     keep_checkpoints: bool = False
     data: str | None = None
-    # a checkpoint whose weights start this run (fine-tuning, e.g. on your own maps): same dim, pred_step,
-    # view and network sizes; the optimizer, counters and learning-rate schedule start afresh
+    # a checkpoint whose weights start this run (fine-tuning, e.g. on your own maps): same dim, channels and
+    # network sizes, and as many prediction maps and as large a view or more (models/transfer.py); the
+    # optimizer, counters and learning-rate schedule start afresh
     init: str | None = None
 
     def describe_worlds(self) -> str:

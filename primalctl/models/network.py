@@ -83,13 +83,20 @@ class PrimalNet(nn.Module):
         these small channel counts (1024 agents, 2D: 125 against 203 ms per forward on one thread; logits
         differ from the default layout by float rounding, about 1e-5), and its activations computed in place. In
         place; returns the network (for inference only: no gradients through it)."""
-        layout = torch.channels_last if self.spec.dim == 2 else torch.channels_last_3d
-        self.encoder.to(memory_format=layout)
-        self.encoder.memory_format = layout
+        self.channels_last()
         for module in self.encoder.modules():  # in place: no new tensor per activation (1000 agents, 2D, two
             if isinstance(module, nn.ReLU):    # threads: the encoder's 238 against 137 ms; the same values)
                 module.inplace = True
         return self.eval()
+
+    def channels_last(self) -> PrimalNet:
+        """The convolutions' weights and inputs in channels-last layout (oneDNN's faster one for these channel
+        counts, in training too: a 3D 11^3 batch's forward and backward on one thread 4.1 against 5.5 ms per
+        sample, 7^3 1.2 against 1.4). The same function; in place; returns the network."""
+        layout = torch.channels_last if self.spec.dim == 2 else torch.channels_last_3d
+        self.encoder.to(memory_format=layout)
+        self.encoder.memory_format = layout
+        return self
 
     def initial_state(self, batch: int, device: torch.device | str = "cpu") -> tuple[torch.Tensor, torch.Tensor]:
         size = self.cfg.size("lstm")

@@ -89,16 +89,17 @@ class ModelPolicy:
 
 def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto",
                 sample: bool = False, bf16: bool = False, heuristic: bool = False,
-                temperature: float = 1.0) -> ModelPolicy:
+                temperature: float = 1.0, view: int | None = None) -> ModelPolicy:
     """The policy of a checkpoint (checked against dim and pred_step), or the shipped model (``heuristic``:
     the one trained with heuristic channels); ``bf16`` runs the network under bfloat16 autocast (faster on
     CPUs with bf16 support and on GPUs). With a checkpoint, ``heuristic`` insists that it observes them.
-    ``temperature`` scales the logits of sampled preferences and actions (``sample``)."""
+    ``temperature`` scales the logits of sampled preferences and actions (``sample``); ``view`` picks the shipped
+    model of that view side (None: the default one)."""
     if checkpoint is None:
-        path = shipped_model_path(dim, pred_step, heuristic)
+        path = shipped_model_path(dim, pred_step, heuristic, view)
         if not path.is_file():
             shipped = sorted(p.stem for p in path.parent.glob("*.pt")) if path.parent.is_dir() else []
-            with_h = " with heuristic channels" if heuristic else ""
+            with_h = (" with heuristic channels" if heuristic else "") + (f" and a {view}-cell view" if view else "")
             raise CheckpointError(f"primalctl ships no model for {dim}D with pred_step {pred_step}{with_h} (shipped: "
                                   f"{', '.join(shipped) or 'none yet'}); train one and pass --checkpoint "
                                   "RUN/checkpoint.pt")

@@ -34,6 +34,7 @@ from primalctl.models.losses import compute_losses, make_batch
 from primalctl.models.metrics_log import MetricsLog, plot_curves
 from primalctl.models.network import PrimalNet, build_network
 from primalctl.models.rollout import Collector, EpisodeStats
+from primalctl.models.transfer import transfer_problem, transferred
 from primalctl.models.worlds import WorldSource
 
 
@@ -85,14 +86,16 @@ def _initial_network(cfg: TrainConfig) -> PrimalNet:
     if not cfg.init:
         return build_network(spec_of(cfg), cfg.model)
     what = f"init checkpoint {cfg.init}"
-    net, saved = network_from(read_checkpoint(cfg.init), dim=cfg.dim, pred_step=cfg.pred_step, what=what)
+    net, saved = network_from(read_checkpoint(cfg.init), dim=cfg.dim, what=what)  # pred_step: may grow
     wanted = spec_of(cfg)  # view side, heuristic channels, goals channel: everything the network observes
-    if net.spec != wanted or saved.model.resolved() != cfg.model:
+    problem = transfer_problem(net.spec, wanted)
+    if problem is not None or saved.model.resolved() != cfg.model:
         raise ConfigError(f"{what} observes {net.spec.to_dict()} with network {to_dict(saved.model.resolved())}, "
-                          f"this run asks for {wanted.to_dict()} and {to_dict(cfg.model)}; drop the model settings "
-                          "or the world.view_size, world.heuristic, world.neighbour_goals that differ, or choose "
-                          "another checkpoint")
-    return net
+                          f"this run asks for {wanted.to_dict()} and {to_dict(cfg.model)}"
+                          f"{f' ({problem})' if problem else ''}; drop the model settings or the world.heuristic, "
+                          "world.neighbour_goals that differ (a larger world.view_size or more prediction maps "
+                          "carry over), or choose another checkpoint")
+    return net if net.spec == wanted else transferred(net, wanted)
 
 
 def _distributed() -> tuple[int, int]:
@@ -136,7 +139,7 @@ class Trainer:
             self.cfg = replace(cfg, model=cfg.model.resolved())  # checkpoints keep every size explicitly
             torch.manual_seed(cfg.seed + self.rank)
             self.net = _initial_network(self.cfg)
-        self.net.to(self.device)
+        self.net.to(self.device).channels_last()  # before the optimizer and the average copy it
         self.optimizer = self._optimizer()
         self.ema = self._average(payload)
         self.rng = np.random.default_rng([self.cfg.seed, self.rank])

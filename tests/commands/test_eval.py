@@ -209,6 +209,22 @@ def test_heuristic_flag_names_its_shipped_file_and_refuses_checkpoints_without_t
     one_line_error(res, "--heuristic is for --policy model")
 
 
+def test_view_flag_picks_a_shipped_model_by_its_view_side(tmp_path):
+    from primalctl.shipped import shipped_model_path
+
+    assert shipped_model_path(3, 0, heuristic=True, view=11).name == "primal-3d-pred0-heuristic-view11.pt"
+    res = runner.invoke(app, ["eval", "--dim", "3", "--heuristic", "--view", "13", "--agents", "2", "--size", "5",
+                              "--out", str(tmp_path / "e")])
+    one_line_error(res, "with heuristic channels and a 13-cell view")
+    res = runner.invoke(app, ["eval", "--view", "4", "--agents", "2", "--size", "5", "--out", str(tmp_path / "e")])
+    one_line_error(res, "--view 4 must be an odd side")
+    res = runner.invoke(app, ["eval", "--checkpoint", str(shipped_model_path(2, 0)), "--view", "11", "--agents", "2",
+                              "--size", "5", "--out", str(tmp_path / "e")])
+    one_line_error(res, "--view picks a shipped model")
+    res = run_eval("--policy", "pibt", "--view", 11, "--agents", 2, "--size", 5, "--out", tmp_path / "e")
+    one_line_error(res, "--view is for --policy model")
+
+
 def test_corrupt_checkpoint_is_a_one_line_error(tmp_path):
     bad = tmp_path / "checkpoint.pt"
     bad.write_bytes(b"not a checkpoint at all")

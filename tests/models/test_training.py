@@ -283,8 +283,13 @@ def test_init_starts_from_a_checkpoint_and_refuses_a_mismatch(tmp_path):
     for a, b in zip(tuned.net.state_dict().values(), first.net.state_dict().values(), strict=True):
         assert torch.equal(a, b)
     assert tuned.state.counters["updates"] == 0
-    with pytest.raises(ConfigError, match="pred_step"):
-        Trainer(tiny(init=ckpt, pred_step=2), tmp_path / "c", device="cpu")
+    wider = Trainer(tiny(init=ckpt, pred_step=2, world={**TINY["world"], "view_size": 7}), tmp_path / "w",
+                    device="cpu")  # more prediction maps and a larger view carry over (tests/models/test_transfer.py)
+    assert wider.net.spec.view_size == 7 and wider.net.spec.pred_steps == 2
+    with pytest.raises(ConfigError, match="smaller"):
+        Trainer(tiny(init=ckpt, world={**TINY["world"], "view_size": 3}), tmp_path / "c", device="cpu")
+    with pytest.raises(ConfigError, match="2D"):
+        Trainer(tiny(init=ckpt, dim=3), tmp_path / "c3", device="cpu")
     with pytest.raises(ConfigError, match="network"):
         Trainer(tiny(init=ckpt, model={**TINY["model"], "hidden": 32}), tmp_path / "d", device="cpu")
     with pytest.raises(ConfigError, match="heuristic"):  # more view channels than the checkpoint's network takes
@@ -413,7 +418,7 @@ def test_benchmark_training_configs_load():
 
     bench = Path(__file__).parents[2] / "benchmarks"
     configs = sorted(bench.glob("learning/*.yaml"))
-    assert len(configs) == 8  # the recipes of the shipped models (docs/results.md)
+    assert len(configs) == 9  # the recipes of the shipped models (docs/results.md)
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
