@@ -109,11 +109,13 @@ def run_eval_bench(device: str = "cpu", agents: int = 1000, steps: int = 10, qui
     # (dim, preset, pred_step, heuristic channels, shield): the small models with PRIMAL's observation and with the
     # heuristic channels (world.heuristic), unshielded and under the PIBT shield, the paper-sized networks unshielded;
     # the last field: the view side, None for the config's default (11, the paper's; the shipped 3D models see 7^3)
-    cases = [(2, "small", 0, False, False, None), (2, "small", 0, False, True, None), (2, "small", 2, False, True, None),
-             (2, "small", 0, True, False, None), (2, "small", 0, True, True, None), (2, "small", 2, True, True, None),
-             (2, "paper", 0, False, False, None), (2, "paper", 2, False, False, None),
-             (3, "small", 0, False, False, None), (3, "small", 0, False, True, None), (3, "small", 2, False, True, None),
-             (3, "small", 0, True, True, None), (3, "small", 2, True, True, None), (3, "small", 0, True, True, 7)]
+    cases = [(2, "small", 0, False, False, None), (2, "small", 0, False, True, None),
+             (2, "small", 2, False, True, None), (2, "small", 0, True, False, None), (2, "small", 0, True, True, None),
+             (2, "small", 2, True, True, None), (2, "paper", 0, False, False, None),
+             (2, "paper", 2, False, False, None),
+             (3, "small", 0, False, False, None), (3, "small", 0, False, True, None),
+             (3, "small", 2, False, True, None), (3, "small", 0, True, True, None), (3, "small", 2, True, True, None),
+             (3, "small", 0, True, True, 7)]
     if quick:
         cases = cases[:2]
     bf16_ok = dev.type == "cuda" or torch.ops.mkldnn._is_mkldnn_bf16_supported()

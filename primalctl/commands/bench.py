@@ -139,5 +139,5 @@ def bench_eval(
         table.add_row(r["world"], net, r["shield"], f"{r['reset_ms']:,.0f}", f"{r['ms_per_step']:,.1f}",
                       f"{r['inference_ms']:,.1f}", shield_ms)
     console.print(table)
-    console.print("network: preset, pred_step (p), heuristic channels (h), view side (v); budgets: 50 ms per step (small p0), "
-                  "150 ms (small p2), 5 ms for the shield")
+    console.print("network: preset, pred_step (p), heuristic channels (h), view side (v); budgets: 50 ms per step "
+                  "(small p0), 150 ms (small p2), 5 ms for the shield")
