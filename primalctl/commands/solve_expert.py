@@ -20,6 +20,8 @@ def _summary_table(summary, job) -> Table:
     table.add_row("already had a result", str(summary.skipped))
     for status, n in summary.counts.items():
         table.add_row(status.replace("_", " "), str(n))
+    if job.fallback != "none":
+        table.add_row("  of them planned by LaCAM", f"{summary.fallback} (ODrM* out of time or memory)")
     table.add_row("median time per world", f"{median(summary.times):.3f} s" if summary.times else "-")
     table.add_row("total search time", f"{sum(summary.times):.2f} s")
     table.add_row("wall time", f"{summary.wall_time:.2f} s with {job.workers} worker(s)")
@@ -69,12 +71,20 @@ def solve_expert(
     scen: Annotated[Path | None, typer.Option(help="Its .scen file (first --agents lines).")] = None,
     agents: Annotated[int | None, typer.Option(help="Agents taken from --scen (or placed at random).")] = None,
     seed: Annotated[int, typer.Option(help="Seed for random agents on --map without --scen.")] = 0,
+    fallback: Annotated[str, typer.Option(
+        help="'lacam': where ODrM* runs out of time or memory, plan with LaCAM (PIBT's preferences) refined by "
+             "LNS, recorded as planner 'lacam' (crowded worlds); 'none': keep the timeout.")] = "none",
+    fallback_nodes: Annotated[int, typer.Option(help="With --fallback lacam: configurations per world.")] = 2000,
+    fallback_rounds: Annotated[int, typer.Option(help="With --fallback lacam: LNS rounds on its plan.")] = 1000,
 ) -> None:
     """Add ODrM* expert solutions to every world of a dataset; resumable after a kill (even SIGKILL).
 
     Results are journalled as each world finishes and folded into the dataset every 30 s and at the end;
     rerunning continues where it stopped and never solves a world twice.
     """
+    if map_file is not None and fallback != "none":
+        fail("--fallback plans a dataset's worlds; for one instance run `primalctl eval --map FILE --scen FILE "
+             "--policy pibt --save-paths PATHS.h5`")
     if map_file is not None:
         return _solve_instance(map_file, scen, agents, inflation, time_limit, text, seed)
     if dataset is None:
@@ -83,7 +93,7 @@ def solve_expert(
 
     memory = memory_limit_mb * 2**20 if memory_limit_mb else None
     job = SolveJob(dataset, inflation, time_limit, memory, workers or os.cpu_count() or 1, parse_shard(shard),
-                   retry_failed)
+                   retry_failed, fallback=fallback, fallback_nodes=fallback_nodes, fallback_rounds=fallback_rounds)
     problems = job._check()
     if problems:
         fail("; ".join(problems))

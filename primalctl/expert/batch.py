@@ -4,6 +4,8 @@ Results go to a journal as each world finishes and are folded into the target da
 ``flush_seconds`` and at the end (see journal.py). A rerun folds what a killed run left, then skips
 every world that already has a result (``retry_failed`` re-solves the ones that timed out or failed).
 With ``shard = (k, n)`` only worlds with index % n == k are solved, into a separate solutions file.
+With ``fallback = "lacam"`` a world ODrM* cannot solve in time (or memory) is planned by LaCAM with PIBT's
+preferences and LNS instead (``expert.fallback``); its solution records ``planner = "lacam"`` and the ODrM* status.
 """
 
 from __future__ import annotations
@@ -19,8 +21,10 @@ from pathlib import Path
 import numpy as np
 
 from primalctl.core.dataset import Dataset
+from primalctl.core.world import World
 from primalctl.errors import ConfigError, DatasetError
 from primalctl.expert import STATUSES, Solution, solve
+from primalctl.expert.fallback import FALLBACKS, lacam_solution
 from primalctl.expert.journal import Journal
 
 SOLUTIONS_FILE_KIND = "solutions"
@@ -36,6 +40,9 @@ class SolveJob:
     shard: tuple[int, int] | None = None
     retry_failed: bool = False
     flush_seconds: float = 30.0
+    fallback: str = "none"  # or "lacam": plan the worlds ODrM* cannot solve in time with LaCAM + LNS
+    fallback_nodes: int = 2000  # LaCAM's configurations per world
+    fallback_rounds: int = 1000  # LNS rounds on its plan
 
     def _check(self) -> list[str]:
         problems = []
@@ -47,6 +54,11 @@ class SolveJob:
             problems.append(f"workers {self.workers} must be at least 1")
         if self.shard is not None and not 0 <= self.shard[0] < self.shard[1]:
             problems.append(f"shard {self.shard[0]}/{self.shard[1]} needs 0 <= K < N")
+        if self.fallback not in FALLBACKS:
+            problems.append(f"fallback {self.fallback!r} is not one of {', '.join(FALLBACKS)}")
+        if self.fallback_nodes < 1 or self.fallback_rounds < 0:
+            problems.append(f"fallback nodes {self.fallback_nodes} must be at least 1 and rounds "
+                            f"{self.fallback_rounds} at least 0")
         return problems
 
     @property
@@ -67,6 +79,7 @@ class SolveSummary:
     times: list[float] = field(default_factory=list)
     costs: list[int] = field(default_factory=list)
     wall_time: float = 0.0
+    fallback: int = 0  # of the solved ones: planned by the fallback (LaCAM), not ODrM*
 
     @property
     def done(self) -> int:
@@ -83,10 +96,37 @@ def parse_shard(text: str | None) -> tuple[int, int] | None:
     return k, n
 
 
-def solution_attrs(sol: Solution, job: SolveJob) -> dict:
+@dataclass(frozen=True)
+class Outcome:
+    """One world's result: ODrM*'s solution, or the fallback's where ODrM* ran out of time or memory."""
+
+    solution: Solution
+    odrm_status: str  # ODrM*'s own status
+    planner: str  # "odrm" or "lacam"
+
+
+def fallback_steps(world: World) -> int:
+    """The fallback's step limit: 4 steps per cell of the world's side lengths added up, at least 256."""
+    return max(256, 4 * int(sum(world.obstacles.shape)))
+
+
+def solve_one(job: SolveJob, world: World) -> Outcome:
+    sol = solve(world.obstacles, world.starts, world.goals, inflation=job.inflation, time_limit=job.time_limit,
+                memory_limit=job.memory_limit)
+    if job.fallback == "lacam" and sol.status in ("timeout", "memory"):
+        planned = lacam_solution(world, max_nodes=job.fallback_nodes, rounds=job.fallback_rounds,
+                                 max_steps=fallback_steps(world))
+        if planned.solved:
+            return Outcome(planned, sol.status, "lacam")
+    return Outcome(sol, sol.status, "odrm")
+
+
+def solution_attrs(outcome: Outcome, job: SolveJob) -> dict:
+    sol = outcome.solution
     return {"status": sol.status, "sum_of_costs": sol.sum_of_costs, "makespan": sol.makespan,
             "wall_time": sol.wall_time, "nodes_expanded": sol.nodes_expanded, "inflation": sol.inflation,
             "time_limit": job.time_limit, "planner_version": sol.planner_version,
+            "planner": outcome.planner, "odrm_status": outcome.odrm_status,
             "solved_by": f"{socket.gethostname()}:{os.getpid()}"}
 
 
@@ -107,7 +147,7 @@ def _file_attrs(job: SolveJob, n_worlds: int) -> dict | None:
             "shard_json": list(job.shard)}
 
 
-def _results(job: SolveJob, ds: Dataset, todo: list[int]) -> Iterator[tuple[int, Solution]]:
+def _results(job: SolveJob, ds: Dataset, todo: list[int]) -> Iterator[tuple[int, Outcome]]:
     """Solve ``todo`` with ``workers`` threads (the native search releases the GIL), in any order."""
     queue = iter(todo)
     with ThreadPoolExecutor(max_workers=job.workers) as pool:
@@ -115,9 +155,7 @@ def _results(job: SolveJob, ds: Dataset, todo: list[int]) -> Iterator[tuple[int,
 
         def submit() -> None:
             for i in queue:
-                w = ds.world(i)
-                running[pool.submit(solve, w.obstacles, w.starts, w.goals, inflation=job.inflation,
-                                    time_limit=job.time_limit, memory_limit=job.memory_limit)] = i
+                running[pool.submit(solve_one, job, ds.world(i))] = i
                 if len(running) >= 2 * job.workers:
                     return
 
@@ -143,9 +181,11 @@ def solve_dataset(job: SolveJob, progress: Callable[[SolveSummary], None] | None
         if progress:
             progress(summary)
         last_fold = time.monotonic()
-        for index, sol in _results(job, ds, todo):
-            journal.write(index, sol.paths if sol.solved else None, solution_attrs(sol, job))
+        for index, outcome in _results(job, ds, todo):
+            sol = outcome.solution
+            journal.write(index, sol.paths if sol.solved else None, solution_attrs(outcome, job))
             summary.counts[sol.status] += 1
+            summary.fallback += outcome.planner == "lacam"
             summary.times.append(sol.wall_time)
             if sol.solved:
                 summary.costs.append(sol.sum_of_costs)

@@ -200,6 +200,10 @@ class TrainConfig:
     # share of DAgger episodes acted greedily (argmax over the valid actions, as evaluated) instead of sampled:
     # the greedy policy's own dead ends get labelled too
     dagger_greedy: float = 0.0
+    # with il_mode dagger and a dataset (--data): the share of imitation episodes that replay the dataset's stored
+    # demonstrations (ODrM*'s, or LaCAM's where solve-expert --fallback lacam planned a crowd ODrM* could not)
+    # instead of DAgger episodes, which label online on the dataset's worlds. 0: DAgger only
+    replay_share: float = 0.0
     # when DAgger's expert plans again: "on_deviation" (when the team leaves the last plan; a state on the plan
     # keeps the tie-breaks of the state the plan was made from) or "every_step" (each label a function of the
     # state alone, at one expert search per step)
@@ -249,7 +253,9 @@ class TrainConfig:
         """One line naming where the training worlds come from (printed when training starts)."""
         w = self.world
         if self.data:
-            return f"the dataset's, {self.data} (world.distribution {w.distribution} is not used)"
+            share = (f"; {self.replay_share:.0%} of the imitation episodes replay its demonstrations"
+                     if self.replay_share else "")
+            return f"the dataset's, {self.data} (world.distribution {w.distribution} is not used){share}"
         if w.distribution == "grid":
             return (f"grid of {len(w.cells(self.dim))} (side, density, team) combinations: sides "
                     f"{list(w.sizes)}, densities {list(w.densities)}, teams {list(w.teams)}")
@@ -295,8 +301,11 @@ class TrainConfig:
         return p
 
     def _check_imitation(self) -> list[str]:
-        p = [f"{k}: {getattr(self, k)} must be in [0, 1]" for k in ("il_prob", "dagger_greedy")
+        p = [f"{k}: {getattr(self, k)} must be in [0, 1]" for k in ("il_prob", "dagger_greedy", "replay_share")
              if not 0 <= getattr(self, k) <= 1]
+        if self.replay_share and (self.il_mode != "dagger" or not self.data):
+            p.append(f"replay_share: {self.replay_share} mixes a dataset's demonstrations into DAgger; set il_mode: "
+                     "dagger and give --data DATASET.h5 (il_mode replay replays them all)")
         if self.dagger_shield != "none" and self.il_mode != "dagger":
             p.append(f"dagger_shield: {self.dagger_shield} shields the policy's DAgger episodes; set il_mode: dagger")
         if self.il_loss == "listwise" and self.il_focal_gamma:

@@ -150,6 +150,8 @@ class Collector:
 
     def _start(self, slot: Slot, imitation: bool = False) -> None:
         dagger = imitation and self.cfg.il_mode == "dagger"
+        if dagger and self.cfg.replay_share and self.rng.random() < self.cfg.replay_share:
+            dagger = False  # this one replays a stored demonstration (replay_share)
         demo = self.source.demonstration(self.rng) if imitation and not dagger else None
         world = demo[0] if demo else self.source.world(self.rng)
         if slot.env is not None:

@@ -31,6 +31,7 @@ class WorldSource:
         self.cells = cfg.world.cells(cfg.dim)  # grid: the combinations drawn from, fixed for the run
         self.worlds: list[World] = []
         self.solutions: dict[int, np.ndarray] = {}
+        self.planners: dict[str, int] = {}  # the dataset's demonstrations by planner ("odrm", "lacam")
         if cfg.data:
             self._load(cfg.data)
 
@@ -42,6 +43,8 @@ class WorldSource:
                 sol = ds.solution(rec.index)
                 if sol is not None and sol.paths is not None:
                     self.solutions[len(self.worlds)] = sol.paths
+                    planner = str(sol.attrs.get("planner", "odrm"))  # written before the fallback: ODrM*'s
+                    self.planners[planner] = self.planners.get(planner, 0) + 1
                 self.worlds.append(rec.world)
         if not self.worlds:
             raise DatasetError(f"{path} holds no {self.cfg.dim}D worlds; generate some with "

@@ -116,7 +116,39 @@ def test_movingai_instance(tmp_path):
     assert (tmp_path / "s.txt").read_text().startswith("agents=10\n")
 
 
+def test_lacam_fallback_plans_the_crowds_odrm_cannot_and_records_which(tmp_path):
+    path = tmp_path / "crowd.h5"
+    res = runner.invoke(app, ["gen-maps", "--size", "12", "--density", "0.3", "--agents", "24", "--count", "3",
+                              "--seed", "4", "--out", str(path)])
+    assert res.exit_code == 0, res.output
+    plain = tmp_path / "plain.h5"
+    plain.write_bytes(path.read_bytes())
+    slow = ["--inflation", "1", "--time-limit", "0.001", "--workers", "1"]
+    res = runner.invoke(app, ["solve-expert", str(plain), *slow])
+    assert res.exit_code == 0, res.output
+    with Dataset(plain) as ds:
+        statuses = [ds.solution(i).attrs["odrm_status"] for i in range(3)]
+        assert "timeout" in statuses  # 24 agents on 101 free cells in a millisecond
+        assert all(ds.solution(i).attrs["planner"] == "odrm" for i in range(3))
+    res = runner.invoke(app, ["solve-expert", str(path), *slow, "--fallback", "lacam", "--fallback-rounds", "50"])
+    assert res.exit_code == 0, res.output
+    assert "planned by LaCAM" in res.output
+    check_all_solved(path, 3)  # valid under the collision model, costs as recorded
+    with Dataset(path) as ds:
+        for i in range(3):
+            attrs = ds.solution(i).attrs
+            assert (attrs["planner"] == "lacam") == (attrs["odrm_status"] == "timeout")
+            assert attrs["planner_version"].startswith("lacam") == (attrs["planner"] == "lacam")
+        assert any(ds.solution(i).attrs["planner"] == "lacam" for i in range(3))
+    res = runner.invoke(app, ["solve-expert", str(plain), "--retry-failed", "--fallback", "lacam",
+                              "--fallback-rounds", "0", *slow])  # the timeouts of a run without it, planned now
+    assert res.exit_code == 0, res.output
+    check_all_solved(plain, 3)
+
+
 @pytest.mark.parametrize("setup, args, message", [
+    ("worlds", ["--fallback", "cbs"], "fallback 'cbs' is not one of none, lacam"),
+    ("worlds", ["--fallback", "lacam", "--fallback-nodes", "0"], "fallback nodes 0 must be at least 1"),
     ("text", [], "cannot be opened as HDF5"),
     ("empty", [], "holds no worlds"),
     ("worlds", ["--inflation", "0.5"], "inflation 0.5 must be at least 1.0"),

@@ -1,0 +1,43 @@
+"""Demonstrations where ODrM* runs out of time: LaCAM with PIBT's shortest-path preferences, refined by LNS.
+
+Crowded worlds (large teams, dense obstacles) are exactly where a learned policy has the most to learn and where
+ODrM*'s joint search times out. There a complete, suboptimal search still finds plans: LaCAM over PIBT's
+configurations (``core.lacam``), its sum of costs then lowered by large neighbourhood search (``core.lacam.refine``).
+MAPF-GPT (Andreychuk et al., 2024) trains its policy on LaCAM's solutions in the same way. Every plan is valid
+under the project's collision model by construction (the shield generates every step; the refinement replans
+under the same model); the dataset records which planner made each one (docs/dataset.md).
+"""
+
+from __future__ import annotations
+
+import time
+
+from primalctl.core.env import MAPFEnv
+from primalctl.core.lacam import lacam, refine
+from primalctl.core.paths import costs
+from primalctl.core.shield import PibtShield
+from primalctl.core.world import World
+from primalctl.expert.solution import Solution
+
+FALLBACKS = ("none", "lacam")
+LACAM_PLANNER = "lacam+lns (PIBT preferences)"
+
+
+def lacam_solution(world: World, *, max_nodes: int, rounds: int, max_steps: int, seed: int = 0) -> Solution:
+    """LaCAM's plan for ``world`` (at most ``max_nodes`` configurations, ``max_steps`` steps), refined by
+    ``rounds`` rounds of LNS; status 'solved' with its paths, or 'timeout' when the search found none."""
+    from primalctl.evaluation.shielded import DistanceRanker
+
+    t0 = time.perf_counter()
+    env = MAPFEnv(world=world, max_steps=max_steps, copy_obs=False)
+    env.reset(options={"world": world})
+    ranker, shield = DistanceRanker(seed), PibtShield(seed)
+    ranker.reset(env)
+    shield.reset(env)
+    found = refine(env, lacam(env, ranker, shield, max_nodes, max_steps), rounds, seed + 2, max_steps)
+    if not found.solved:
+        return Solution("timeout", None, -1, -1, found.nodes, time.perf_counter() - t0, float("nan"), LACAM_PLANNER)
+    paths = env.grid.positions(found.cells)
+    soc, makespan = costs(paths, world.goals)
+    return Solution("solved", paths[:makespan + 1], soc, makespan, found.nodes, time.perf_counter() - t0,
+                    float("nan"), LACAM_PLANNER)
