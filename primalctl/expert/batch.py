@@ -15,7 +15,7 @@ import socket
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -116,8 +116,8 @@ def solve_one(job: SolveJob, world: World) -> Outcome:
     if job.fallback == "lacam" and sol.status in ("timeout", "memory"):
         planned = lacam_solution(world, max_nodes=job.fallback_nodes, rounds=job.fallback_rounds,
                                  max_steps=fallback_steps(world))
-        if planned.solved:
-            return Outcome(planned, sol.status, "lacam")
+        if planned.solved:  # its wall time counts ODrM*'s attempt too
+            return Outcome(replace(planned, wall_time=sol.wall_time + planned.wall_time), sol.status, "lacam")
     return Outcome(sol, sol.status, "odrm")
 
 
