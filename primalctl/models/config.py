@@ -200,6 +200,11 @@ class TrainConfig:
     # share of DAgger episodes acted greedily (argmax over the valid actions, as evaluated) instead of sampled:
     # the greedy policy's own dead ends get labelled too
     dagger_greedy: float = 0.0
+    # what a greedy DAgger episode's argmax runs over: "valid", the valid actions; "all", every action, a refused
+    # move standing still, exactly as `eval --shield none` acts (PRIMAL's protocol), so that the expert also
+    # labels the states an unshielded policy reaches by walking into walls (DAgger's principle: train on the
+    # states the policy as evaluated visits; Ross, Gordon and Bagnell, AISTATS 2011)
+    dagger_greedy_over: Literal["valid", "all"] = "valid"
     # with il_mode dagger and a dataset (--data): the share of imitation episodes that replay the dataset's stored
     # demonstrations (ODrM*'s, or LaCAM's where solve-expert --fallback lacam planned a crowd ODrM* could not)
     # instead of DAgger episodes, which label online on the dataset's worlds. 0: DAgger only
@@ -306,6 +311,9 @@ class TrainConfig:
         if self.replay_share and (self.il_mode != "dagger" or not self.data):
             p.append(f"replay_share: {self.replay_share} mixes a dataset's demonstrations into DAgger; set il_mode: "
                      "dagger and give --data DATASET.h5 (il_mode replay replays them all)")
+        if self.dagger_greedy_over == "all" and (not self.dagger_greedy or self.dagger_shield != "none"):
+            p.append("dagger_greedy_over: all sets how greedy DAgger episodes act without the shield; set "
+                     "dagger_greedy above 0 and dagger_shield: none, or leave it at valid")
         if self.dagger_shield != "none" and self.il_mode != "dagger":
             p.append(f"dagger_shield: {self.dagger_shield} shields the policy's DAgger episodes; set il_mode: dagger")
         if self.il_loss == "listwise" and self.il_focal_gamma:

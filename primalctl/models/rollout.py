@@ -251,7 +251,9 @@ class Collector:
                     actions = slot.shield(slot.env, distance_first(slot.env, prefs.cpu().numpy()))
                 elif slot.greedy:
                     valid = torch.from_numpy(step.valid[lo:hi]).to(step.out.logits.device)
-                    actions = select_actions(step.out.logits[lo:hi].float(), valid, True, None).cpu().numpy()
+                    over = valid if self.cfg.dagger_greedy_over == "valid" else torch.ones_like(valid)
+                    actions = select_actions(step.out.logits[lo:hi].float(), over, True, None).cpu().numpy()
+                    actions = np.where(step.valid[lo:hi][np.arange(hi - lo), actions], actions, 0)  # as eval
             else:
                 actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]
             _, _, term, trunc, info = slot.env.step(actions)

@@ -108,3 +108,43 @@ def test_shielded_dagger_episodes_never_have_a_move_refused_and_train_listwise(t
     assert batch.ranks is not None and batch.ranks.shape == (*batch.actions.shape, 5)
     row = tr.update()
     assert np.isfinite(row["loss_imitation"]) and row["loss_imitation"] > 0
+
+
+@pytest.mark.parametrize("over", ["valid", "all"])
+def test_greedy_dagger_over_all_actions_acts_as_unshielded_eval(tmp_path, over):
+    """``dagger_greedy_over: all``: a greedy DAgger episode takes the network's argmax over every action and a
+    refused one stands still, as `eval --shield none` does; ``valid`` takes the best valid action instead."""
+    cfg = tiny(il_mode="dagger", il_prob=1.0, dagger_greedy=1.0, dagger_greedy_over=over)
+    tr = Trainer(cfg, tmp_path / "run", device="cpu")
+    first, second = 3, 1  # the network's order: action 3, then 1, then the rest
+    with torch.no_grad():
+        tr.net.policy.weight.zero_()
+        tr.net.policy.bias.copy_(torch.tensor([-10.0, 5.0, -10.0, 10.0, -10.0]))
+    seen = []
+    real_step = MAPFEnv.step
+
+    def recording(env, actions):
+        seen.append((env.observer.valid.astype(bool).copy(), np.asarray(actions).copy()))
+        return real_step(env, actions)
+
+    MAPFEnv.step = recording
+    try:
+        tr.collector.collect()
+    finally:
+        MAPFEnv.step = real_step
+    cases = 0
+    for valid, actions in seen:
+        for v, a in zip(valid, actions, strict=True):
+            if not v[first] and v[second]:  # the first choice refused, the second allowed
+                cases += 1
+                assert a == (second if over == "valid" else 0)
+            elif v[first]:
+                assert a == first
+    assert cases > 0
+
+
+def test_dagger_greedy_over_all_needs_greedy_unshielded_dagger():
+    with pytest.raises(ConfigError, match="dagger_greedy_over: all"):
+        tiny(il_mode="dagger", dagger_greedy=0.0, dagger_greedy_over="all")
+    with pytest.raises(ConfigError, match="dagger_greedy_over: all"):
+        tiny(il_mode="dagger", dagger_greedy=1.0, dagger_shield="pibt", dagger_greedy_over="all")

@@ -418,7 +418,7 @@ def test_benchmark_training_configs_load():
 
     bench = Path(__file__).parents[2] / "benchmarks"
     configs = sorted(bench.glob("learning/*.yaml"))
-    assert len(configs) == 10  # the recipes of the shipped models (docs/results.md)
+    assert len(configs) == 11  # the recipes of the shipped models (docs/results.md)
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
