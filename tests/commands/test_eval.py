@@ -213,6 +213,13 @@ def test_view_flag_picks_a_shipped_model_by_its_view_side(tmp_path):
     from primalctl.shipped import shipped_model_path
 
     assert shipped_model_path(3, 0, heuristic=True, view=11).name == "primal-3d-pred0-heuristic-view11.pt"
+    for pred in ("0", "2"):  # the paper's 11^3 view, 3D PRIMAL and PRIMALc
+        out = tmp_path / f"v{pred}"
+        res = runner.invoke(app, ["eval", "--dim", "3", "--pred-step", pred, "--heuristic", "--view", "11",
+                                  "--agents", "3", "--size", "8", "--episodes", "2", "--out", str(out)])
+        assert res.exit_code == 0, res.output
+        policy = json.loads((out / "results.json").read_text())[0]["policy"]
+        assert f"primal-3d-pred{pred}-heuristic-view11.pt" in policy, policy
     res = runner.invoke(app, ["eval", "--dim", "3", "--heuristic", "--view", "13", "--agents", "2", "--size", "5",
                               "--out", str(tmp_path / "e")])
     one_line_error(res, "with heuristic channels and a 13-cell view")
