@@ -9,6 +9,9 @@ from pathlib import Path
 SHIPPED_DIR = Path(__file__).resolve().parent / "models" / "shipped"
 
 
+DEFAULT_VIEW = {2: 11, 3: 7}  # the view side of the shipped models whose names carry none
+
+
 def shipped_model_path(dim: int, pred_step: int, heuristic: bool = False, view: int | None = None) -> Path:
-    return SHIPPED_DIR / (f"primal-{dim}d-pred{pred_step}{'-heuristic' if heuristic else ''}"
-                          f"{f'-view{view}' if view else ''}.pt")
+    suffix = f"-view{view}" if view is not None and view != DEFAULT_VIEW.get(dim) else ""
+    return SHIPPED_DIR / f"primal-{dim}d-pred{pred_step}{'-heuristic' if heuristic else ''}{suffix}.pt"

@@ -213,6 +213,8 @@ def test_view_flag_picks_a_shipped_model_by_its_view_side(tmp_path):
     from primalctl.shipped import shipped_model_path
 
     assert shipped_model_path(3, 0, heuristic=True, view=11).name == "primal-3d-pred0-heuristic-view11.pt"
+    assert shipped_model_path(3, 0, heuristic=True, view=7) == shipped_model_path(3, 0, heuristic=True)  # defaults
+    assert shipped_model_path(2, 0, view=11) == shipped_model_path(2, 0)
     for pred in ("0", "2"):  # the paper's 11^3 view, 3D PRIMAL and PRIMALc
         out = tmp_path / f"v{pred}"
         res = runner.invoke(app, ["eval", "--dim", "3", "--pred-step", pred, "--heuristic", "--view", "11",
@@ -246,7 +248,7 @@ class FakeModels:
     def __init__(self, fail=None):
         self.calls, self.fail = [], fail
 
-    def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic, temperature):
+    def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic, temperature, view=None):
         from primalctl.evaluation.shielded import DistanceRanker
 
         self.calls.append((checkpoint, dim, pred_step, device, sample, bf16, heuristic, temperature))
