@@ -118,6 +118,23 @@ def distance_preferences(env: MAPFEnv, rng: np.random.Generator) -> np.ndarray:
     return np.argsort(key, axis=1)
 
 
+class DistanceRanker:
+    """Moves ranked by the distance to the own goal, ties at random (seeded per episode): PIBT's own order."""
+
+    name = "shortest-path preferences"
+    observes = False  # needs no observation, only where the agents stand (a search skips observing for it)
+
+    def __init__(self, seed: int = 0) -> None:
+        self.seed = seed
+        self._rng = np.random.default_rng(seed)
+
+    def reset(self, env: MAPFEnv) -> None:
+        self._rng = np.random.default_rng(episode_seed(self.seed + 1, env))
+
+    def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
+        return distance_preferences(env, self._rng)
+
+
 def distance_first(env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:
     """The same preferences re-ordered by the distance from each move's target cell to the agent's goal, nearest
     first; the given order decides among moves of equal distance (a policy breaking PIBT's ties), and moves into

@@ -22,10 +22,11 @@ import numpy as np
 from primalctl.core.baselines import ShortestPathPolicy
 from primalctl.core.env import MAPFEnv
 from primalctl.core.grid import action_deltas
+from primalctl.core.shield import DistanceRanker
 from primalctl.core.world import World
 from primalctl.errors import PrimalError
 from primalctl.evaluation.errors import EvaluationError
-from primalctl.evaluation.shielded import DistanceGuided, DistanceRanker, shielded
+from primalctl.evaluation.shielded import DistanceGuided, shielded
 from primalctl.shipped import shipped_model_path
 
 

@@ -3,7 +3,7 @@
 A ``RankingPolicy`` gives every agent's actions in its order of preference. ``Shielded`` turns them into one
 collision-free joint move per step with the PIBT shield (``core.shield``); ``Searched`` plans a whole episode with
 LaCAM over the same shield (``core.lacam``); ``DistanceGuided`` re-orders a policy's ranks distance first, so that
-the policy breaks the ties of PIBT's shortest-path order; ``DistanceRanker`` is PIBT's own order.
+the policy breaks the ties of PIBT's shortest-path order; ``core.shield.DistanceRanker`` is PIBT's own order.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import numpy as np
 
 from primalctl.core.env import MAPFEnv
 from primalctl.core.lacam import lacam, refine
-from primalctl.core.shield import PibtShield, distance_first, distance_preferences, episode_seed
+from primalctl.core.shield import PibtShield, distance_first, episode_seed
 
 
 @runtime_checkable
@@ -110,23 +110,6 @@ class DistanceGuided:
 
     def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
         return distance_first(env, self.ranker.preferences(env, obs, info))
-
-
-class DistanceRanker:
-    """Moves ranked by the distance to the own goal, ties at random (seeded per episode): PIBT's own order."""
-
-    name = "shortest-path preferences"
-    observes = False  # needs no observation, only where the agents stand (a search skips observing for it)
-
-    def __init__(self, seed: int = 0) -> None:
-        self.seed = seed
-        self._rng = np.random.default_rng(seed)
-
-    def reset(self, env: MAPFEnv) -> None:
-        self._rng = np.random.default_rng(episode_seed(self.seed + 1, env))
-
-    def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        return distance_preferences(env, self._rng)
 
 
 def shielded(ranker: RankingPolicy, shield: str, lacam_nodes: int, name: str | None = None,

@@ -15,7 +15,7 @@ import time
 from primalctl.core.env import MAPFEnv
 from primalctl.core.lacam import lacam, refine
 from primalctl.core.paths import costs
-from primalctl.core.shield import PibtShield
+from primalctl.core.shield import DistanceRanker, PibtShield
 from primalctl.core.world import World
 from primalctl.expert.solution import Solution
 
@@ -26,8 +26,6 @@ LACAM_PLANNER = "lacam+lns (PIBT preferences)"
 def lacam_solution(world: World, *, max_nodes: int, rounds: int, max_steps: int, seed: int = 0) -> Solution:
     """LaCAM's plan for ``world`` (at most ``max_nodes`` configurations, ``max_steps`` steps), refined by
     ``rounds`` rounds of LNS; status 'solved' with its paths, or 'timeout' when the search found none."""
-    from primalctl.evaluation.shielded import DistanceRanker
-
     t0 = time.perf_counter()
     env = MAPFEnv(world=world, max_steps=max_steps, copy_obs=False)
     env.reset(options={"world": world})

@@ -249,7 +249,7 @@ class FakeModels:
         self.calls, self.fail = [], fail
 
     def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic, temperature, view=None):
-        from primalctl.evaluation.shielded import DistanceRanker
+        from primalctl.core.shield import DistanceRanker
 
         self.calls.append((checkpoint, dim, pred_step, device, sample, bf16, heuristic, temperature))
         if self.fail:

@@ -7,9 +7,14 @@ from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
 from primalctl.core.lacam import lacam
 from primalctl.core.paths import validate_paths
-from primalctl.core.shield import PibtShield, constrained_actions, distance_first, distance_preferences
+from primalctl.core.shield import (
+    DistanceRanker,
+    PibtShield,
+    constrained_actions,
+    distance_first,
+    distance_preferences,
+)
 from primalctl.core.world import World
-from primalctl.evaluation.shielded import DistanceRanker
 
 STAY, DOWN, UP, RIGHT, LEFT = range(5)
 

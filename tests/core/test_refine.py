@@ -9,9 +9,8 @@ from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
 from primalctl.core.lacam import SearchResult, lacam, refine
 from primalctl.core.paths import validate_paths
-from primalctl.core.shield import PibtShield
+from primalctl.core.shield import DistanceRanker, PibtShield
 from primalctl.core.world import World
-from primalctl.evaluation.shielded import DistanceRanker
 
 
 def started(world: World) -> MAPFEnv:
