@@ -110,6 +110,15 @@ class PibtShield:
         return shield_actions(env, preferences, np.argsort(-self.priority, kind="stable"), self.swap)
 
 
+def replace_invalid(actions: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, int]:
+    """Actions with every one the mask (N, A) forbids (or out of range) set to stay, and their count: how a team
+    moves without the shield (PRIMAL's protocol, a refused move stays)."""
+    actions = np.asarray(actions, dtype=np.int64).reshape(-1)
+    in_range = (actions >= 0) & (actions < valid.shape[1])
+    allowed = in_range & valid[np.arange(len(actions)), np.where(in_range, actions, 0)]
+    return np.where(allowed, actions, 0), int((~allowed).sum())
+
+
 def distance_preferences(env: MAPFEnv, rng: np.random.Generator) -> np.ndarray:
     """(N, A) every agent's actions ranked by the distance from their target cell to its goal, nearest first;
     ties broken at random by ``rng``; moves into walls or cells from which the goal is unreachable last."""

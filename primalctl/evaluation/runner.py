@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from primalctl.core.env import MAPFEnv
+from primalctl.core.shield import replace_invalid
 from primalctl.core.world import World
 from primalctl.evaluation.policy import BatchPolicy
 
@@ -34,14 +35,6 @@ class EpisodeRecord:
     invalid_actions: int  # actions the valid-action mask forbade (replaced by stay)
     step_times: np.ndarray  # (steps,) seconds spent in policy.act per step
     paths: np.ndarray | None  # (steps+1, N, D) when kept
-
-
-def replace_invalid(actions: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, int]:
-    """Actions with every one the mask (N, A) forbids (or out of range) set to stay; and their count."""
-    actions = np.asarray(actions, dtype=np.int64).reshape(-1)
-    in_range = (actions >= 0) & (actions < valid.shape[1])
-    allowed = in_range & valid[np.arange(len(actions)), np.where(in_range, actions, 0)]
-    return np.where(allowed, actions, 0), int((~allowed).sum())
 
 
 class _Recorder:

@@ -18,7 +18,7 @@ import torch
 
 from primalctl.config import to_dict
 from primalctl.core.env import MAPFEnv
-from primalctl.core.shield import PibtShield, distance_first, move_distances
+from primalctl.core.shield import PibtShield, distance_first, move_distances, replace_invalid
 from primalctl.expert import solve_world
 from primalctl.models.actor import State, TeamActor
 from primalctl.models.config import TrainConfig
@@ -253,7 +253,8 @@ class Collector:
                     valid = torch.from_numpy(step.valid[lo:hi]).to(step.out.logits.device)
                     over = valid if self.cfg.dagger_greedy_over == "valid" else torch.ones_like(valid)
                     actions = select_actions(step.out.logits[lo:hi].float(), over, True, None).cpu().numpy()
-                    actions = np.where(step.valid[lo:hi][np.arange(hi - lo), actions], actions, 0)  # as eval
+                    if self.cfg.dagger_greedy_over == "all":  # a refused move stays, as eval --shield none
+                        actions = replace_invalid(actions, step.valid[lo:hi].astype(bool))[0]
             else:
                 actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]
             _, _, term, trunc, info = slot.env.step(actions)
