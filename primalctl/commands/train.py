@@ -129,8 +129,8 @@ def train(
     console.print(f"training {'PRIMALc' if c.pred_step else 'PRIMAL'} {c.dim}D, pred_step {c.pred_step}, "
                   f"preset {c.model.preset}, {c.workers} workers, device {trainer.device}; run folder {run_dir}/")
     console.print(f"worlds: {c.describe_worlds()}")
-    planners = trainer.collector.source.planners
     if c.data:
+        planners = trainer.collector.source.planners
         console.print(f"demonstrations: {sum(planners.values())} ("
                       f"{', '.join(f'{n} by {p}' for p, n in sorted(planners.items())) or 'none solved'})")
     if console.is_terminal:

@@ -99,5 +99,6 @@ def policy_for_dim(kind: str, dim: int, checkpoint: Path | None, pred_step: int,
     factory = policy_factory(kind, checkpoint=str(checkpoint) if checkpoint else None, dim=dim,
                              pred_step=pred_step, device=device, sample=sample, bf16=bf16, heuristic=heuristic,
                              temperature=temperature, shield=shield, lacam_nodes=lacam_nodes,
-                             lacam_refine=lacam_refine, **({"view": view} if view is not None else {}))
+                             lacam_refine=lacam_refine,  # view only when given: journals keep their fingerprint
+                             **({"view": view} if view is not None else {}))
     return factory, factory()

@@ -17,6 +17,8 @@ What cannot be preserved (the max-pools see a larger patch) is left to the fine-
 
 from __future__ import annotations
 
+import math
+
 import torch
 from torch import nn
 from torch.nn import functional
@@ -73,7 +75,7 @@ def transferred(source: PrimalNet, spec: ObservationSpec) -> PrimalNet:
             elif new_conv is last and w_old.shape[2:] != w_new.shape[2:]:
                 side = w_new.shape[2:]
                 mode = "bilinear" if spec.dim == 2 else "trilinear"
-                scale = float(torch.tensor(w_old.shape[2:]).prod()) / float(torch.tensor(side).prod())
+                scale = math.prod(w_old.shape[2:]) / math.prod(side)
                 w_new = functional.interpolate(w_old, size=side, mode=mode, align_corners=True) * scale
             else:
                 w_new = w_old.clone()
