@@ -103,7 +103,7 @@ class ExpertLabeller:
                 return np.zeros(len(pos), dtype=np.int64)
         actions = paths_to_actions(self.plan[self.t:self.t + 2])[0]
         self.t += 1
-        return np.where(valid[np.arange(len(actions)), actions], actions, 0)
+        return replace_invalid(actions, valid.astype(bool))[0]
 
 
 def teaching_ranks(env: MAPFEnv, labels: np.ndarray) -> np.ndarray:
