@@ -8,7 +8,6 @@ from a MovingAI map (with a scenario: its first K agents; without: K agents at r
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -18,7 +17,7 @@ from primalctl.core import formats
 from primalctl.core.dataset import Dataset
 from primalctl.core.formats import load_world_from_files
 from primalctl.core.generators import random_world
-from primalctl.core.world import World
+from primalctl.core.world import World, step_limit
 
 # The team-fit rule used when no --size is given: agents fill at most 1/25 of the cells (PRIMAL's largest
 # test, 1024 agents on 160x160, fills 4%), on the smallest side of this list that allows it.
@@ -56,12 +55,6 @@ class Cell:
 class CellWorlds:
     cell: Cell
     worlds: list[World]
-
-
-def step_limit(shape: Sequence[int]) -> int:
-    """PRIMAL's step limit by world side: 256, 384 from side 80, 512 from side 160."""
-    side = max(shape)
-    return 256 + 128 * int(side >= 80) + 128 * int(side >= 160)
 
 
 def fit_world(dim: int, agents: int) -> tuple[int, float]:

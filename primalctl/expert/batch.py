@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from primalctl.core.dataset import Dataset
-from primalctl.core.world import World
+from primalctl.core.world import World, step_limit
 from primalctl.errors import ConfigError, DatasetError
 from primalctl.expert import STATUSES, Solution, solve
 from primalctl.expert.fallback import FALLBACKS, lacam_solution
@@ -105,17 +105,12 @@ class Outcome:
     planner: str  # "odrm" or "lacam"
 
 
-def fallback_steps(world: World) -> int:
-    """The fallback's step limit: 4 steps per cell of the world's side lengths added up, at least 256."""
-    return max(256, 4 * int(sum(world.obstacles.shape)))
-
-
 def solve_one(job: SolveJob, world: World) -> Outcome:
     sol = solve(world.obstacles, world.starts, world.goals, inflation=job.inflation, time_limit=job.time_limit,
                 memory_limit=job.memory_limit)
     if job.fallback == "lacam" and sol.status in ("timeout", "memory"):
         planned = lacam_solution(world, max_nodes=job.fallback_nodes, rounds=job.fallback_rounds,
-                                 max_steps=fallback_steps(world))
+                                 max_steps=step_limit(world.obstacles.shape))
         if planned.solved:  # its wall time counts ODrM*'s attempt too
             return Outcome(replace(planned, wall_time=sol.wall_time + planned.wall_time), sol.status, "lacam")
     return Outcome(sol, sol.status, "odrm")
