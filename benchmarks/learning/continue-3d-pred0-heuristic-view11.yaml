@@ -1,4 +1,4 @@
-# The second stage of the shipped primal-3d-pred0-heuristic-view11.pt (docs/results.md): the first stage's recipe
+# The second and third stages of the shipped primal-3d-pred0-heuristic-view11.pt (docs/results.md): the first stage's recipe
 # (learn-3d-pred0-heuristic-view11.yaml) continued from its model, with its greedy DAgger episodes acting as
 # `eval --shield none` does (dagger_greedy_over: all: the argmax over every action, a refused move standing
 # still), so that the expert labels the states where the unshielded network walks into walls; the learning
@@ -6,6 +6,7 @@
 #   OMP_NUM_THREADS=1 torchrun --standalone --nproc-per-node 2 --no-python primalctl train \
 #     --config benchmarks/learning/continue-3d-pred0-heuristic-view11.yaml --init STAGE1/checkpoint.pt \
 #     --out RUN --minutes M --device cpu
+# (stage 2: --init stage 1's model, 47 minutes; stage 3: --init stage 2's, 70 minutes, --seed 3)
 dim: 3
 pred_step: 0
 workers: 8
