@@ -242,6 +242,11 @@ class TrainConfig:
     # DAgger: where the expert finds no plan within expert_time_limit at expert_inflation (crowds), search once
     # more at this larger inflation (greedier, faster, costlier plans) before ending the episode. 0 is off
     expert_fallback_inflation: float = 0.0
+    # DAgger: where ODrM* (and the inflated search) still finds no plan, label the state with LaCAM's first plan
+    # from it (PIBT's shortest-path preferences, at most expert_fallback_nodes configurations; solve-expert's
+    # --fallback lacam without the LNS), so crowds ODrM* cannot plan in time still teach. 'none' ends the episode
+    expert_fallback: Literal["none", "lacam"] = "none"
+    expert_fallback_nodes: int = 2000
     seed: int = 0
     checkpoint_minutes: float = 5.0
     # also keep every checkpoint written (each periodic one and the last) as RUN/checkpoints/update-NNNNNN.pt,
@@ -320,6 +325,8 @@ class TrainConfig:
             p.append("il_focal_gamma: focuses the cross-entropy loss; with il_loss: listwise leave it at 0")
         if self.expert_fallback_inflation != 0 and self.expert_fallback_inflation < 1:
             p.append(f"expert_fallback_inflation: {self.expert_fallback_inflation} must be 0 (off) or at least 1")
+        if self.expert_fallback_nodes < 1:
+            p.append(f"expert_fallback_nodes: {self.expert_fallback_nodes} must be at least 1")
         return p
 
 

@@ -19,7 +19,9 @@ import torch
 from primalctl.config import to_dict
 from primalctl.core.env import MAPFEnv
 from primalctl.core.shield import PibtShield, distance_first, move_distances, replace_invalid
+from primalctl.core.world import step_limit
 from primalctl.expert import solve_world
+from primalctl.expert.fallback import lacam_solution
 from primalctl.models.actor import State, TeamActor
 from primalctl.models.config import TrainConfig
 from primalctl.models.prediction import rank_actions, select_actions, to_tensors
@@ -62,6 +64,14 @@ def sorted_plan(world, pos: np.ndarray, inflation: float, time_limit: float) -> 
     return sol.paths[:, np.argsort(order)] if sol.solved else None
 
 
+def lacam_plan(world, pos: np.ndarray, max_nodes: int) -> np.ndarray | None:
+    """LaCAM's first plan (T+1, N, D) from ``pos`` for ``world``'s goals (PIBT's shortest-path preferences, at
+    most ``max_nodes`` configurations, PRIMAL's step limit); None when its search finds none."""
+    sol = lacam_solution(world.with_agents(pos, world.goals), max_nodes=max_nodes, rounds=0,
+                         max_steps=step_limit(world.obstacles.shape))
+    return sol.paths if sol.solved else None
+
+
 class ExpertLabeller:
     """The expert's next joint move from wherever the team stands (DAgger's labels).
 
@@ -77,11 +87,13 @@ class ExpertLabeller:
     """
 
     def __init__(self, inflation: float, time_limit: float, every_step: bool = False,
-                 fallback_inflation: float = 0.0) -> None:
+                 fallback_inflation: float = 0.0, fallback_nodes: int = 0) -> None:
         self.inflation, self.time_limit = inflation, time_limit
         self.every_step = every_step  # replan from every state: each label depends on the state alone
         self.fallback_inflation = fallback_inflation  # a second search where the first finds no plan (0: none)
+        self.fallback_nodes = fallback_nodes  # then LaCAM's first plan within this many configurations (0: none)
         self.fallbacks = 0  # plans that came from the second search
+        self.lacam_plans = 0  # plans that came from LaCAM
         self.plan: np.ndarray | None = None
         self.t = 0
         self.solves = 0
@@ -96,6 +108,9 @@ class ExpertLabeller:
             if plan is None and self.fallback_inflation:
                 plan = sorted_plan(env.world, pos, self.fallback_inflation, self.time_limit)
                 self.fallbacks += plan is not None
+            if plan is None and self.fallback_nodes:
+                plan = lacam_plan(env.world, pos, self.fallback_nodes)
+                self.lacam_plans += plan is not None
             if plan is None:
                 return None
             self.plan, self.t = plan, 0
@@ -159,9 +174,10 @@ class Collector:
         slot.env = self._env_for(world, back_rule=not dagger)
         slot.env.reset(options={"world": world})
         slot.imitation = demo is not None or dagger
+        lacam_nodes = self.cfg.expert_fallback_nodes if self.cfg.expert_fallback == "lacam" else 0
         slot.labeller = ExpertLabeller(self.cfg.expert_inflation, self.cfg.expert_time_limit,
                                        self.cfg.dagger_replan == "every_step",
-                                       self.cfg.expert_fallback_inflation) if dagger else None
+                                       self.cfg.expert_fallback_inflation, lacam_nodes) if dagger else None
         slot.greedy = dagger and bool(self.rng.random() < self.cfg.dagger_greedy)
         slot.shield = None
         if dagger and self.cfg.dagger_shield == "pibt":

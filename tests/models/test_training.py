@@ -217,6 +217,47 @@ def test_dagger_falls_back_to_a_larger_inflation_where_the_expert_runs_out_of_ti
         tiny(expert_fallback_inflation=0.5)
 
 
+def test_dagger_labels_a_crowd_the_expert_cannot_plan_with_lacams_first_plan(monkeypatch):
+    import numpy as np
+
+    import primalctl.models.rollout as rollout
+    from primalctl.core.env import MAPFEnv
+    from primalctl.core.generators import random_world
+    from primalctl.core.shield import replace_invalid
+    from primalctl.models.rollout import ExpertLabeller, lacam_plan
+    from primalctl.models.worlds import paths_to_actions
+
+    monkeypatch.setattr(rollout, "sorted_plan", lambda *args: None)  # ODrM* "runs out of time" every time
+    world = random_world(np.random.default_rng(1), 2, 20, 0.3, 64)
+    env = MAPFEnv(world=world, view_size=5, max_steps=256)
+    _, info = env.reset()
+    assert ExpertLabeller(inflation=2.0, time_limit=1.0).label(env, info["valid_actions"]) is None
+    plan = lacam_plan(world, env.positions, 2000)
+    assert plan is not None and np.array_equal(plan[0], world.starts) and np.array_equal(plan[-1], world.goals)
+    lab = ExpertLabeller(inflation=2.0, time_limit=1.0, fallback_nodes=2000)
+    labels = lab.label(env, info["valid_actions"])
+    assert lab.lacam_plans == 1
+    want = replace_invalid(paths_to_actions(plan[:2])[0], info["valid_actions"].astype(bool))[0]
+    assert labels.tolist() == want.tolist() and (labels != 0).any()
+    assert tiny(expert_fallback="lacam").expert_fallback == "lacam"
+    with pytest.raises(ConfigError, match="expert_fallback: 'lns' is not one of"):
+        tiny(expert_fallback="lns")
+    with pytest.raises(ConfigError, match="expert_fallback_nodes: 0 must be at least 1"):
+        tiny(expert_fallback_nodes=0)
+
+
+def test_dagger_with_the_lacam_fallback_trains_on_crowds_the_expert_cannot_plan_in_time(tmp_path):
+    world = {"distribution": "uniform", "size": 10, "density": 0.2, "agents": 24, "view_size": 5, "max_steps": 24}
+    cut = {}
+    for fallback in ("none", "lacam"):
+        cfg = tiny(il_prob=1.0, il_mode="dagger", expert_time_limit=0.001, expert_fallback=fallback, world=world)
+        tr = Trainer(cfg, tmp_path / fallback, device="cpu")
+        tr.train(Budget(episodes=4))
+        cut[fallback] = (tr.state.counters["expert_cut_episodes"], tr.state.counters["il_episodes"])
+    assert cut["none"][0] >= 4  # a millisecond is too little for ODrM* on 24 agents: every episode is cut
+    assert cut["lacam"][0] == 0 and cut["lacam"][1] >= 4  # LaCAM labels them all
+
+
 def test_dagger_labels_a_follow_move_as_standing_still():
     from primalctl.models.rollout import ExpertLabeller
 
