@@ -133,6 +133,8 @@ def train(
         planners = trainer.collector.source.planners
         console.print(f"demonstrations: {sum(planners.values())} ("
                       f"{', '.join(f'{n} by {p}' for p, n in sorted(planners.items())) or 'none solved'})")
+        if trainer.collector.source.unsolvable:
+            console.print(f"left out: {trainer.collector.source.unsolvable} worlds with no solution")
     if console.is_terminal:
         with Live(console=console, auto_refresh=False, transient=False) as live:
             state = trainer.train(budget, on_update=lambda row: live.update(_view(row), refresh=True))

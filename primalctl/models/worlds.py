@@ -32,6 +32,7 @@ class WorldSource:
         self.worlds: list[World] = []
         self.solutions: dict[int, np.ndarray] = {}
         self.planners: dict[str, int] = {}  # the dataset's demonstrations by planner ("odrm", "lacam")
+        self.unsolvable = 0  # worlds left out: the expert proved they have no solution
         if cfg.data:
             self._load(cfg.data)
 
@@ -40,12 +41,18 @@ class WorldSource:
             for rec in ds:
                 if rec.world.dim != self.cfg.dim:
                     continue
+                if ds.solution_status(rec.index) == "no_solution":  # no plan exists: nothing to learn there
+                    self.unsolvable += 1
+                    continue
                 sol = ds.solution(rec.index)
                 if sol is not None and sol.paths is not None:
                     self.solutions[len(self.worlds)] = sol.paths
                     planner = str(sol.attrs.get("planner", "odrm"))  # written before the fallback: ODrM*'s
                     self.planners[planner] = self.planners.get(planner, 0) + 1
                 self.worlds.append(rec.world)
+        if not self.worlds and self.unsolvable:
+            raise DatasetError(f"every {self.cfg.dim}D world in {path} has no solution (solve-expert proved it); "
+                               f"add solvable ones with `primalctl gen-maps --dim {self.cfg.dim} --out {path}`")
         if not self.worlds:
             raise DatasetError(f"{path} holds no {self.cfg.dim}D worlds; generate some with "
                                f"`primalctl gen-maps --dim {self.cfg.dim} --out {path}`")

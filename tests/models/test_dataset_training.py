@@ -85,3 +85,38 @@ def test_the_cli_says_how_many_demonstrations_each_planner_made(dataset, tmp_pat
                               "--device", "cpu"])
     assert res.exit_code == 0, res.output
     assert "demonstrations: 6 (6 by odrm)" in res.output
+
+
+def test_worlds_proven_unsolvable_are_left_out_of_training(tmp_path):
+    import numpy as np
+
+    from primalctl.core.dataset import Dataset, DatasetWriter
+    from primalctl.core.world import World
+    from primalctl.errors import DatasetError
+
+    def corridor_swap(path):  # two agents swapping ends of a dead-end corridor: no plan exists
+        obstacles = np.ones((3, 6), dtype=bool)
+        obstacles[1, 1:5] = False
+        with DatasetWriter(path) as w:
+            w.add_world(World(obstacles, np.array([[1, 1], [1, 4]]), np.array([[1, 4], [1, 1]])), {"source": "test"})
+
+    only = tmp_path / "only.h5"
+    corridor_swap(only)
+    mixed = tmp_path / "mixed.h5"
+    res = runner.invoke(app, ["gen-maps", "--size", "8", "--density", "0.1", "--agents", "3", "--count", "3",
+                              "--seed", "2", "--out", str(mixed)])
+    assert res.exit_code == 0, res.output
+    corridor_swap(mixed)
+    for path in (only, mixed):
+        res = runner.invoke(app, ["solve-expert", str(path), "--workers", "1"])
+        assert res.exit_code == 0, res.output
+    with Dataset(mixed) as ds:
+        assert [ds.solution_status(i) for i in range(len(ds))] == ["solved"] * 3 + ["no_solution"]
+    source = Trainer(tiny(data=str(mixed)), tmp_path / "run", device="cpu").collector.source
+    assert source.unsolvable == 1 and len(source.worlds) == 3 and len(source.solutions) == 3
+    with pytest.raises(DatasetError, match="every 2D world in .* has no solution"):
+        Trainer(tiny(data=str(only)), tmp_path / "run2", device="cpu")
+    res = runner.invoke(app, ["train", "--data", str(mixed), "--episodes", "1", "--workers", "1",
+                              "--out", str(tmp_path / "run3"), "--device", "cpu"])
+    assert res.exit_code == 0, res.output
+    assert "left out: 1 worlds with no solution" in res.output
