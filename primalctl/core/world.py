@@ -15,8 +15,8 @@ from primalctl.errors import WorldError
 
 
 def step_limit(shape: tuple[int, ...] | list[int]) -> int:
-    """PRIMAL's step limit by world side: 256, 384 from side 80, 512 from side 160 (evaluation's episodes and the
-    expert's fallback planner both stop there)."""
+    """PRIMAL's step limit by world side: 256, 384 from side 80, 512 from side 160 (evaluation's episodes,
+    solve-expert's LaCAM fallback and DAgger's LaCAM labels all stop there)."""
     side = max(shape)
     return 256 + 128 * int(side >= 80) + 128 * int(side >= 160)
 

@@ -83,7 +83,9 @@ class ExpertLabeller:
     The expert sees the agents sorted by position (row-major, ``sorted_plan``), not in their index order, so
     its labels do not depend on how the agents are numbered, which no agent can see; where two plans cost
     the same, the choice depends on where the agents stand. (Such ties are rare where greedy agents meet:
-    16 of 1,226 conflicts, benchmarks/learning/conflicts.py.)
+    16 of 1,226 conflicts, benchmarks/learning/conflicts.py.) LaCAM's plans (``fallback_nodes``, ``lacam_plan``)
+    take the agents in their index order (PIBT's first priorities are a seeded permutation of the indices), so
+    they may differ with the numbering.
     """
 
     def __init__(self, inflation: float, time_limit: float, every_step: bool = False,
