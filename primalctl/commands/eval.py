@@ -71,7 +71,7 @@ def eval_cmd(
                                      "--heuristic). \\[default: 7 in 3D, 11 in 2D]", POLICY)] = None,
     shield: Annotated[str | None, _opt("How preferences become moves: 'pibt' (the collision shield, one step at a "
                                        "time), 'lacam' (a LaCAM search over whole plans with the same shield), or "
-                                       "'none' (each agent's first choice, refused moves stay: PRIMAL's protocol). "
+                                       "'none' (each agent's first choice, applied in index order: PRIMAL's test). "
                                        "\\[default: lacam; none for shortest-path]", INFERENCE)] = None,
     lacam_nodes: Annotated[int | None, _opt("With --shield lacam: configurations the search may generate per "
                                             "episode (one network evaluation each). \\[default: 2000]",
@@ -84,9 +84,12 @@ def eval_cmd(
                                         "with --shield none]", INFERENCE, "--sample/--greedy")] = None,
     temperature: Annotated[float, _opt("With --sample: draw from softmax(logits / T); below 1 is closer to greedy.",
                                        INFERENCE)] = 1.0,
-    collision_system: Annotated[str, _opt("Who gets a cell that several agents move into, for moves the shield did "
-                                          "not plan: block_both (nobody) or priority (the lowest index).",
-                                          INFERENCE)] = "block_both",
+    collision_system: Annotated[str | None, _opt("How the moves are applied: 'sequential' (PRIMAL's test protocol: "
+                                                 "one agent at a time in index order), 'block_both' (all at once, a "
+                                                 "cell several agents move into goes to nobody) or 'priority' (to "
+                                                 "the lowest index). A shield's moves are valid under every one. "
+                                                 "\\[default: sequential with --shield none, else block_both]",
+                                                 INFERENCE)] = None,
     size: Annotated[int | None, _opt("Side of generated worlds. \\[default: a world fit for the team]", WORLDS)] = None,
     density: Annotated[float | None, _opt("Obstacle density of generated worlds. \\[default: 0.1 with --size]",
                                           WORLDS)] = None,
@@ -119,7 +122,8 @@ def eval_cmd(
     The defaults are the recommended inference: the shipped 2D model with heuristic channels (3D: the shipped
     3D PRIMAL with PRIMAL's observation; --heuristic: the one with heuristic channels), its preferences sampled,
     under the LaCAM shield (docs/evaluation.md; figures in docs/results.md).
-    `--shield none --greedy` is PRIMAL's own test protocol; `--policy pibt` the same shield without a network.
+    `--shield none` is PRIMAL's own test protocol (greedy actions, applied one agent at a time in index order);
+    `--policy pibt` the same shield without a network.
 
     Writes a table, DIR/results.json (a list of cells), results.csv, episodes.csv and plots (success.png,
     episode_length.png); PRIMAL's published success appears beside the cells it covers. Each finished cell is
@@ -133,6 +137,8 @@ def eval_cmd(
     from primalctl.evaluation.report import results_table
     from primalctl.evaluation.sources import WorldRequest, build_cells
 
+    unshielded = shield == "none" or (shield is None and policy == "shortest-path")
+    collision_system = collision_system or ("sequential" if unshielded else "block_both")
     if collision_system not in COLLISION_SYSTEMS:
         raise EvaluationError(f"--collision-system {collision_system!r} is not one of {', '.join(COLLISION_SYSTEMS)}")
     cells, note = build_cells(WorldRequest(dim, size, density, agents, episodes, seed, max_steps, data, map_file,

@@ -1,8 +1,9 @@
 """The collision model (docs/collision-model.md), written once in the native core and driven from here.
 
-``Occupancy`` holds where every agent stands as a map over the padded grid and applies simultaneous
-moves: a refused move leaves the agent in place and counts as a collision. The environment, the path
-validator and the expert's tests all go through this class.
+``Occupancy`` holds where every agent stands as a map over the padded grid and applies a joint move under one
+of three rules: simultaneous moves (``block_both``, the model's own; ``priority``), or PRIMAL's test protocol,
+one agent at a time in index order (``sequential``). A refused move leaves the agent in place and counts as a
+collision. The environment, the path validator and the expert's tests all go through this class.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import numpy as np
 from primalctl import _native
 from primalctl.core.grid import PaddedGrid
 
-COLLISION_SYSTEMS = ("block_both", "priority")
+COLLISION_SYSTEMS = ("block_both", "priority", "sequential")  # the native core's Rule, in its order
 
 
 @dataclass
@@ -31,12 +32,14 @@ class Occupancy:
     """Agents' cells on a padded grid, with the map cell -> agent + 1 kept in step."""
 
     def __init__(self, grid: PaddedGrid, cells: np.ndarray, collision_system: str = "block_both") -> None:
-        """``collision_system``: ``block_both`` (the model's rule 2: every mover claiming a cell is refused) or
-        ``priority`` (of the movers claiming a cell nobody stays on, the lowest-index one takes it)."""
+        """``collision_system``: ``block_both`` (the model's rule 2: every mover claiming a cell is refused),
+        ``priority`` (of the movers claiming a cell nobody stays on, the lowest-index one takes it) or
+        ``sequential`` (PRIMAL's test: each agent in index order moves unless its target is blocked or held now,
+        after the moves of the agents before it)."""
         if collision_system not in COLLISION_SYSTEMS:
             raise ValueError(f"collision_system: {collision_system!r} is not one of {', '.join(COLLISION_SYSTEMS)}")
         self.grid = grid
-        self.priority = collision_system == "priority"
+        self.rule = COLLISION_SYSTEMS.index(collision_system)
         self.cells = np.array(cells, dtype=np.int64)
         self.occ = grid.new_cell_map()
         self._scratch = grid.new_cell_map()
@@ -64,7 +67,7 @@ class Occupancy:
         actions = np.ascontiguousarray(actions, dtype=np.int64)
         refused, rounds = _native.resolve_actions(
             self.grid.blocked, self.grid.pad, self.occ, self._scratch, self.cells, actions,
-            self._collided, self._moved, self.priority,
+            self._collided, self._moved, self.rule,
         )
         return MoveResult(self._collided, self._moved, refused, rounds)
 
@@ -73,6 +76,6 @@ class Occupancy:
         targets = np.ascontiguousarray(targets, dtype=np.int64)
         refused, rounds = _native.resolve_targets(
             self.grid.blocked, self.grid.pad, self.occ, self._scratch, self.cells, targets,
-            self._collided, self._moved, self.priority,
+            self._collided, self._moved, self.rule,
         )
         return MoveResult(self._collided, self._moved, refused, rounds)

@@ -41,9 +41,10 @@ class EnvConfig:
     training: bool = False
     blocking: bool = False
     blocking_threshold: int = 10
-    # who gets a cell that several movers claim (docs/collision-model.md): nobody ("block_both"), or the mover
-    # with the lowest index ("priority", as in PRIMAL's test and POGEMA's default)
-    collision_system: Literal["block_both", "priority"] = "block_both"
+    # how a joint move is applied (docs/collision-model.md): all at once, a cell that several movers claim going
+    # to nobody ("block_both") or to the lowest index ("priority", as POGEMA's default), or one agent at a time in
+    # index order ("sequential": PRIMAL's test protocol)
+    collision_system: Literal["block_both", "priority", "sequential"] = "block_both"
     rewards: RewardConfig = field(default_factory=RewardConfig)
 
     def _check(self) -> list[str]:

@@ -1,7 +1,8 @@
 """One evaluation episode: a team policy on a world until every agent is on its goal or the step limit.
 
 Per step the runner times ``policy.act``, replaces actions the valid-action mask forbids by stay and
-counts them (paper 5.2; skipped for policies with ``replace_invalid = False``), counts the moves the
+counts them (paper 5.2; skipped for policies with ``replace_invalid = False``; under ``sequential``, PRIMAL's
+protocol, only counted: the environment refuses them as it steps the agents in turn), counts the moves the
 collision model refused, and keeps each agent's last step off its goal, so the sum of costs needs no
 stored trajectory. Trajectories (T+1, N, D) are kept on request (for --save-paths and --animate); the
 environment refuses colliding moves, so a recorded trajectory is always legal.
@@ -70,6 +71,9 @@ def run_episode(policy: BatchPolicy, world: World, max_steps: int, *, pred_steps
     obs, info = env.reset(options={"world": world})
     policy.reset(env)
     masked = getattr(policy, "replace_invalid", True)
+    # PRIMAL's protocol moves the agents one at a time, so a move into a cell held now may still succeed (the
+    # holder, earlier in index order, leaves first): the environment refuses what it must, and the mask only counts
+    sequential = collision_system == "sequential"
     rec = _Recorder(env, max_steps, keep_paths)
     times = np.zeros(max_steps)
     collisions = invalid = 0
@@ -80,7 +84,8 @@ def run_episode(policy: BatchPolicy, world: World, max_steps: int, *, pred_steps
         actions = policy.act(env, obs, info)
         times[env.steps] = time.perf_counter() - t0
         if masked:
-            actions, bad = replace_invalid(actions, info["valid_actions"])
+            allowed, bad = replace_invalid(actions, info["valid_actions"])
+            actions = actions if sequential else allowed
             invalid += bad
         obs, _, success, truncated, info = env.step(actions)
         collisions += int(info["collisions"].sum())

@@ -102,6 +102,9 @@ class WorldConfig:
     # uniform worlds rarely show at small team sizes. The count per world is the share times the team,
     # rounded up or down at random to keep the mean; at least one agent moves. 0: off (uniform placement)
     on_goal: float = 0.0
+    # how the training environment applies a joint move (docs/collision-model.md): "sequential" is PRIMAL's test
+    # protocol, which eval --shield none steps with, so unshielded DAgger episodes reach the states it reaches
+    collision_system: Literal["block_both", "priority", "sequential"] = "block_both"
 
     def _check(self) -> list[str]:
         p = []

@@ -176,7 +176,8 @@ class Collector:
         w = self.cfg.world
         return MAPFEnv(world=world, view_size=w.view_size, max_steps=w.max_steps, pred_steps=self.cfg.pred_step,
                        heuristic=w.heuristic, neighbour_goals=w.neighbour_goals,
-                       training=back_rule, blocking=True, rewards=to_dict(self.cfg.rewards), copy_obs=False)
+                       collision_system=w.collision_system, training=back_rule, blocking=True,
+                       rewards=to_dict(self.cfg.rewards), copy_obs=False)
 
     def _start(self, slot: Slot, imitation: bool = False) -> None:
         dagger = imitation and self.cfg.il_mode == "dagger"
@@ -284,7 +285,8 @@ class Collector:
                     valid = torch.from_numpy(step.valid[lo:hi]).to(step.out.logits.device)
                     over = valid if self.cfg.dagger_greedy_over == "valid" else torch.ones_like(valid)
                     actions = select_actions(step.out.logits[lo:hi].float(), over, True, None).cpu().numpy()
-                    if self.cfg.dagger_greedy_over == "all":  # a refused move stays, as eval --shield none
+                    if self.cfg.dagger_greedy_over == "all" and self.cfg.world.collision_system != "sequential":
+                        # a refused move stays; under PRIMAL's protocol the environment refuses it as eval does
                         actions = replace_invalid(actions, step.valid[lo:hi].astype(bool))[0]
             else:
                 actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]

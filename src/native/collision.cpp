@@ -32,10 +32,35 @@ bool refuse_cycles(int64_t n, const int64_t* targets, const int32_t* occ, std::v
     return any;
 }
 
+// Rule::sequential: one agent at a time, in index order, against the cells as the earlier agents left them.
+ResolveResult step_in_order(const Grid& g, int64_t n, int64_t* cells, const int64_t* targets, int32_t* occ,
+                            uint8_t* collided, uint8_t* moved) {
+    ResolveResult res;
+    res.rounds = 1;
+    for (int64_t i = 0; i < n; ++i) {
+        moved[i] = 0;
+        collided[i] = 0;
+        const int64_t t = targets[i];
+        if (t == cells[i]) continue;
+        if (g.blocked[t] || occ[t] != 0) {
+            collided[i] = 1;
+            res.refused += !g.blocked[t];
+            continue;
+        }
+        occ[cells[i]] = 0;
+        occ[t] = static_cast<int32_t>(i + 1);
+        cells[i] = t;
+        moved[i] = 1;
+    }
+    return res;
+}
+
 }  // namespace
 
 ResolveResult resolve_moves(const Grid& g, int64_t n, int64_t* cells, const int64_t* targets, int32_t* occ,
-                            int32_t* cnt, uint8_t* collided, uint8_t* moved, bool priority) {
+                            int32_t* cnt, uint8_t* collided, uint8_t* moved, Rule rule) {
+    if (rule == Rule::sequential) return step_in_order(g, n, cells, targets, occ, collided, moved);
+    const bool priority = rule == Rule::priority;
     ResolveResult res;
     std::vector<uint8_t> moving(static_cast<size_t>(n)), refuse(static_cast<size_t>(n), 0);
     std::vector<int64_t> taken;  // priority: contested cells already given to a lower-index mover this round

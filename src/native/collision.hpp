@@ -18,6 +18,13 @@
 // still refuses every mover, and rules 3-4 are unchanged, so the outcome is still a valid joint move under
 // the rules above. Unlike one-at-a-time stepping, agents still move at once: a lower-index agent may follow
 // a higher-index one into the cell it leaves.
+//
+// `Rule::sequential` is PRIMAL's test protocol itself (`primal_testing.py`): the agents move one at a time in
+// index order, each against the cells as the agents before it left them. A move is refused when its target is
+// blocked or held by an agent right now: a later agent may enter a cell an earlier one has just left, an earlier
+// agent never enters the cell of a later one, whose move has not happened yet, and of several movers claiming a
+// free cell the first takes it. Swaps and rotation cycles cannot arise (the first mover of either finds its
+// target held), so every outcome is also a joint move that rules 1-4 allow.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +33,8 @@
 #include "grid.hpp"
 
 namespace primalctl {
+
+enum class Rule : int { block_both = 0, priority = 1, sequential = 2 };
 
 struct ResolveResult {
     int64_t refused = 0;  // number of refused movers
@@ -37,6 +46,6 @@ struct ResolveResult {
 // cnt: padded-volume int32 scratch, all zero on entry and on exit.
 // collided[n], moved[n]: outputs (0/1).
 ResolveResult resolve_moves(const Grid& g, int64_t n, int64_t* cells, const int64_t* targets, int32_t* occ,
-                            int32_t* cnt, uint8_t* collided, uint8_t* moved, bool priority = false);
+                            int32_t* cnt, uint8_t* collided, uint8_t* moved, Rule rule = Rule::block_both);
 
 }  // namespace primalctl

@@ -46,7 +46,8 @@ void require_cells(const Grid& g, const int64_t* cells, int64_t n, const char* n
 }
 
 nb::tuple resolve(const Grid& g, Arr<int32_t> occ, Arr<int32_t> cnt, Arr<int64_t> cells, const int64_t* targets,
-                  Arr<uint8_t> collided, Arr<uint8_t> moved, bool priority) {
+                  Arr<uint8_t> collided, Arr<uint8_t> moved, int rule) {
+    if (rule < 0 || rule > 2) throw std::invalid_argument("collision rule must be 0, 1 or 2");
     const int64_t n = static_cast<int64_t>(cells.size());
     require_size(occ, g.volume, "occupancy");
     require_size(cnt, g.volume, "scratch");
@@ -56,14 +57,14 @@ nb::tuple resolve(const Grid& g, Arr<int32_t> occ, Arr<int32_t> cnt, Arr<int64_t
     {
         nb::gil_scoped_release release;
         r = resolve_moves(g, n, cells.data(), targets, occ.data(), cnt.data(), collided.data(), moved.data(),
-                          priority);
+                          static_cast<Rule>(rule));
     }
     return nb::make_tuple(r.refused, r.rounds);
 }
 
 nb::tuple resolve_actions(Arr<const uint8_t> blocked, int64_t pad, Arr<int32_t> occ, Arr<int32_t> cnt,
                           Arr<int64_t> cells, Arr<const int64_t> actions, Arr<uint8_t> collided, Arr<uint8_t> moved,
-                          bool priority) {
+                          int rule) {
     Grid g = make_grid(blocked, pad);
     const int64_t n = static_cast<int64_t>(cells.size());
     require_size(actions, n, "actions");
@@ -73,18 +74,18 @@ nb::tuple resolve_actions(Arr<const uint8_t> blocked, int64_t pad, Arr<int32_t> 
         check_action(actions.data()[i], g.n_actions(), i);
         targets[i] = cells.data()[i] + g.action_offset(actions.data()[i]);
     }
-    return resolve(g, occ, cnt, cells, targets.data(), collided, moved, priority);
+    return resolve(g, occ, cnt, cells, targets.data(), collided, moved, rule);
 }
 
 nb::tuple resolve_targets(Arr<const uint8_t> blocked, int64_t pad, Arr<int32_t> occ, Arr<int32_t> cnt,
                           Arr<int64_t> cells, Arr<const int64_t> targets, Arr<uint8_t> collided, Arr<uint8_t> moved,
-                          bool priority) {
+                          int rule) {
     Grid g = make_grid(blocked, pad);
     const int64_t n = static_cast<int64_t>(cells.size());
     require_size(targets, n, "targets");
     require_cells(g, cells.data(), n, "cells");
     require_cells(g, targets.data(), n, "targets");
-    return resolve(g, occ, cnt, cells, targets.data(), collided, moved, priority);
+    return resolve(g, occ, cnt, cells, targets.data(), collided, moved, rule);
 }
 
 void observe_py(Arr<const uint8_t> blocked, int64_t pad, int64_t radius, Arr<const int32_t> occ,

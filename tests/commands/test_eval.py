@@ -315,6 +315,11 @@ def test_collision_system_is_applied_and_reported(tmp_path):
         assert rows[system]["collision_system"] == system
     # 24 shortest-path agents on 8x8 contest cells all the time; letting one of them through refuses fewer
     assert rows["priority"]["collisions_per_agent_step"] < rows["block_both"]["collisions_per_agent_step"]
+    # without a shield the default is PRIMAL's protocol, one agent at a time
+    ok(run_eval("--size", 8, "--density", 0.0, "--agents", 24, "--episodes", 3, "--out", tmp_path / "default"))
+    row = json.loads((tmp_path / "default" / "results.json").read_text())[0]
+    assert row["collision_system"] == "sequential"
+    assert row["collisions_per_agent_step"] < rows["block_both"]["collisions_per_agent_step"]
 
 
 @pytest.mark.parametrize("policy, shield, workers", [("pibt", "lacam", "2"), ("model", "pibt", "1")])

@@ -233,7 +233,52 @@ def test_priority_winner_lets_its_followers_through_and_the_losers_chain_is_bloc
     assert collided == [False, True, True] and after.tolist() == [[1, 1], [0, 1], [1, 2]]
 
 
+# PRIMAL's test protocol: one agent at a time in index order (A is agent 0), each against the cells as the
+# agents before it left them.
+def test_sequential_a_later_agent_follows_a_lower_index_into_the_cell_it_left():
+    _, after, collided, moved, _ = step("BA.", [RIGHT, RIGHT], "sequential")
+    assert collided == [False, False] and moved == [True, True]
+    assert after.tolist() == [[0, 2], [0, 1]]
+
+
+def test_sequential_an_earlier_agent_is_blocked_by_a_higher_index_that_has_not_moved_yet():
+    _, after, collided, moved, _ = step("AB.", [RIGHT, RIGHT], "sequential")
+    assert collided == [True, False] and moved == [False, True]
+    assert after.tolist() == [[0, 0], [0, 2]]
+    _, after, collided, _, _ = step("AB.", [RIGHT, RIGHT])  # all at once, A follows B
+    assert collided == [False, False] and after.tolist() == [[0, 1], [0, 2]]
+
+
+def test_sequential_a_contested_cell_goes_to_the_first_in_index_order():
+    _, after, collided, _, _ = step("A.B", [RIGHT, LEFT], "sequential")
+    assert collided == [False, True] and after.tolist() == [[0, 1], [0, 2]]
+    _, after, collided, _, _ = step("B.A", [LEFT, RIGHT], "sequential")  # A, agent 0, on the right
+    assert collided == [False, True] and after.tolist() == [[0, 1], [0, 0]]
+
+
+def test_sequential_never_swaps_or_rotates_and_walls_still_refuse():
+    _, after, collided, _, _ = step("AB", [RIGHT, LEFT], "sequential")
+    assert collided == [True, True] and after.tolist() == [[0, 0], [0, 1]]
+    drawing = """
+    AB
+    DC
+    """
+    _, after, collided, _, _ = step(drawing, [RIGHT, DOWN, LEFT, UP], "sequential")
+    assert collided == [True, True, True, True]
+    _, after, collided, _, occ = step("A#B.", [RIGHT, RIGHT], "sequential")
+    assert collided == [True, False] and after.tolist() == [[0, 0], [0, 3]]
+    assert occ.occ.ravel()[occ.cells].tolist() == [1, 2]  # the map of who stands where kept in step
+
+
+def test_sequential_chain_moves_head_first_in_index_order():
+    # C is the head (agent 2), so A and B find their targets held: only C moves; reversed, the whole chain moves
+    _, after, collided, _, _ = step("ABC.", [RIGHT, RIGHT, RIGHT], "sequential")
+    assert collided == [True, True, False] and after.tolist() == [[0, 0], [0, 1], [0, 3]]
+    _, after, collided, _, _ = step("CBA.", [RIGHT, RIGHT, RIGHT], "sequential")
+    assert collided == [False, False, False] and after.tolist() == [[0, 3], [0, 2], [0, 1]]
+
+
 def test_unknown_collision_system_is_an_error():
     world = world_from_ascii("A.")
-    with pytest.raises(ValueError, match="collision_system: 'first' is not one of block_both, priority"):
+    with pytest.raises(ValueError, match="collision_system: 'first' is not one of block_both, priority, sequential"):
         Occupancy(world.padded(), world.padded().cells(world.starts), "first")

@@ -16,7 +16,7 @@ def episodes(draw):
     agents = draw(st.integers(1, max(1, min(12, free // 2))))
     seed = draw(st.integers(0, 2**31 - 1))
     steps = draw(st.integers(1, 25))
-    system = draw(st.sampled_from(["block_both", "priority"]))
+    system = draw(st.sampled_from(["block_both", "priority", "sequential"]))
     return dim, size, density, agents, seed, steps, system
 
 

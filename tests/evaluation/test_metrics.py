@@ -79,6 +79,27 @@ def test_invalid_actions_become_stays_and_are_counted():
     assert rec.step_times.shape == (6,) and (rec.step_times >= 0).all()
 
 
+class Right:
+    name = "right"
+
+    def reset(self, env):
+        pass
+
+    def act(self, env, obs, info):
+        return np.full(env.world.num_agents, 3)  # +1 along axis 1
+
+
+def test_under_primals_protocol_the_mask_only_counts_and_a_later_agent_follows_into_a_held_cell():
+    # B (agent 1) stands behind A (agent 0); stepping in index order, A moves first and B follows into the cell
+    # A left, which the valid-action mask forbade when the step began
+    w = World(np.zeros((1, 4), bool), np.array([[0, 1], [0, 0]]), np.array([[0, 3], [0, 2]]))
+    rec = run_episode(Right(), w, 6, collision_system="sequential")
+    assert rec.success and rec.steps == 2 and rec.invalid_actions == 2  # B twice into the cell A is leaving
+    assert rec.collisions == 0
+    masked = run_episode(Right(), w, 6)  # all at once, the forbidden move replaced by a stay: B waits a step
+    assert masked.success and masked.steps == 3
+
+
 def test_replace_invalid_keeps_valid_actions():
     valid = np.array([[1, 1, 0], [1, 0, 1]], bool)
     actions, bad = replace_invalid(np.array([1, 1]), valid)

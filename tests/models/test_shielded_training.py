@@ -128,11 +128,14 @@ def test_shielded_dagger_episodes_never_have_a_move_refused_and_train_listwise(t
     assert np.isfinite(row["loss_imitation"]) and row["loss_imitation"] > 0
 
 
-@pytest.mark.parametrize("over", ["valid", "all"])
-def test_greedy_dagger_over_all_actions_acts_as_unshielded_eval(tmp_path, over):
+@pytest.mark.parametrize("over, system", [("valid", "block_both"), ("all", "block_both"), ("all", "sequential")])
+def test_greedy_dagger_over_all_actions_acts_as_unshielded_eval(tmp_path, over, system):
     """``dagger_greedy_over: all``: a greedy DAgger episode takes the network's argmax over every action and a
-    refused one stands still, as `eval --shield none` does; ``valid`` takes the best valid action instead."""
-    cfg = tiny(il_mode="dagger", il_prob=1.0, dagger_greedy=1.0, dagger_greedy_over=over)
+    refused one stands still, as `eval --shield none` does; ``valid`` takes the best valid action instead.
+    Under ``world.collision_system: sequential`` (PRIMAL's protocol) the environment gets the argmax itself and
+    refuses what it must, as eval's runner does."""
+    cfg = tiny(il_mode="dagger", il_prob=1.0, dagger_greedy=1.0, dagger_greedy_over=over,
+               world={**TINY["world"], "collision_system": system})
     tr = Trainer(cfg, tmp_path / "run", device="cpu")
     first, second = 3, 1  # the network's order: action 3, then 1, then the rest
     with torch.no_grad():
@@ -142,6 +145,7 @@ def test_greedy_dagger_over_all_actions_acts_as_unshielded_eval(tmp_path, over):
     real_step = MAPFEnv.step
 
     def recording(env, actions):
+        assert env.config.collision_system == system
         seen.append((env.observer.valid.astype(bool).copy(), np.asarray(actions).copy()))
         return real_step(env, actions)
 
@@ -155,7 +159,7 @@ def test_greedy_dagger_over_all_actions_acts_as_unshielded_eval(tmp_path, over):
         for v, a in zip(valid, actions, strict=True):
             if not v[first] and v[second]:  # the first choice refused, the second allowed
                 cases += 1
-                assert a == (second if over == "valid" else 0)
+                assert a == {"valid": second, "all": 0, "sequential": first}[over if system != "sequential" else system]
             elif v[first]:
                 assert a == first
     assert cases > 0
