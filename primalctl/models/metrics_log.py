@@ -1,4 +1,5 @@
-"""Training logs in the run folder: metrics.csv (appended across resumes), TensorBoard events, curves.png."""
+"""Training logs in the run folder: metrics.csv (appended across resumes, cut back to the checkpoint on resume),
+TensorBoard events, curves.png."""
 
 from __future__ import annotations
 
@@ -42,6 +43,30 @@ class MetricsLog:
                 v = row.get(k)
                 if isinstance(v, (int, float)) and v == v:
                     self._tb.add_scalar(f"train/{k}", v, step)
+
+    def keep_until(self, updates: int) -> int:
+        """Resuming from a checkpoint of ``updates`` updates: drop the rows of later updates, which a run killed
+        between two checkpoints (SIGKILL, a lost machine) logged but did not save, so that the resumed run's rows
+        follow on without repeats. Returns the number of rows dropped. Written to a temporary file, then renamed."""
+        if not self.enabled or not self.path.exists():
+            return 0
+        with open(self.path, newline="") as fh:
+            reader = csv.reader(fh)
+            header = next(reader, None)
+            rows = list(reader)
+        if header is None or "update" not in header:
+            return 0
+        col = header.index("update")
+        kept = [r for r in rows if len(r) > col and r[col] != "" and int(float(r[col])) <= updates]
+        if len(kept) == len(rows):
+            return 0
+        tmp = self.path.with_name(f".{self.path.name}.tmp")
+        with open(tmp, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(header)
+            writer.writerows(kept)
+        tmp.replace(self.path)
+        return len(rows) - len(kept)
 
     def _header(self) -> list[str]:
         with open(self.path, newline="") as fh:

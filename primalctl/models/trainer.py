@@ -156,6 +156,8 @@ class Trainer:
             self.run_dir.mkdir(parents=True, exist_ok=True)
             (self.run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(self.cfg), sort_keys=False))
         self.log = MetricsLog(self.run_dir, enabled=self.is_main and logs)
+        if payload is not None:  # a run killed after its last checkpoint logged updates it did not save
+            self.log.keep_until(int(self.state.counters["updates"]))
 
     def _optimizer(self) -> torch.optim.Optimizer:
         cls = torch.optim.NAdam if self.cfg.optimizer == "nadam" else torch.optim.Adam

@@ -152,6 +152,43 @@ def test_sigterm_saves_a_checkpoint_and_resume_continues(tmp_path):
     assert payload["counters"]["updates"] == len(rows) - 1 > 0  # every finished update is in the checkpoint
 
 
+def test_sigkill_between_checkpoints_loses_only_the_unsaved_updates_and_resume_continues(tmp_path):
+    """A run killed outright (SIGKILL: no handler runs) keeps its last checkpoint; --resume continues from it, and
+    metrics.csv is cut back to the checkpoint's updates so that the resumed rows follow on without repeats."""
+    import csv
+    import signal
+    import time
+
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(yaml.safe_dump({**TINY, "checkpoint_minutes": 0.002}))  # a checkpoint after every update or so
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-c", "from primalctl.cli import main; main()", "train", "--config", str(cfg),
+           "--out", str(out), "--minutes", "5", "--device", "cpu"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            env={**os.environ, "OMP_NUM_THREADS": "1"})
+
+    def rows():
+        if not (out / "metrics.csv").exists():
+            return []
+        with open(out / "metrics.csv", newline="") as fh:
+            return [int(r["update"]) for r in csv.DictReader(fh)]
+
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and not ((out / "checkpoint.pt").exists() and len(rows()) >= 4):
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGKILL)
+    assert proc.wait(timeout=60) == -signal.SIGKILL
+    killed = read_checkpoint(out / "checkpoint.pt")  # readable: checkpoints are written whole, then renamed
+    saved = killed["counters"]["updates"]
+    assert 0 < saved <= len(rows())
+    res = runner.invoke(app, ["train", "--resume", str(out), "--steps", str(killed["counters"]["samples"] + 40),
+                              "--device", "cpu"])
+    assert res.exit_code == 0, res.output
+    final = read_checkpoint(out / "checkpoint.pt")["counters"]
+    assert final["updates"] > saved and final["samples"] >= killed["counters"]["samples"] + 40
+    assert rows() == list(range(1, final["updates"] + 1))  # no update logged twice, none missing
+
+
 def _corridor_env(starts, goals):
     import numpy as np
 
