@@ -12,6 +12,28 @@ from rich.table import Table
 from primalctl.commands._common import console, fail, reports_errors
 
 
+def _config_file(config: Path | None, dim: int | None, pred_step: int | None, data: Path | None
+                 ) -> tuple[Path | None, str]:
+    """The config to start from and a line saying what it is: --config (a file, or a recipe's name); without it,
+    the recipe of the shipped model for --dim and --pred-step; with --data and no --config, PRIMAL's own
+    recipe (imitation replayed from the dataset's demonstrations)."""
+    from primalctl.shipped import RECIPES_DIR, default_recipe, recipe_names
+
+    if config is not None:
+        if config.is_file() or config.suffix in (".yaml", ".yml") or "/" in str(config):
+            return config, f"config: {config}"
+        if str(config) in recipe_names():
+            return RECIPES_DIR / f"{config}.yaml", f"recipe: {config} (primalctl/models/recipes/{config}.yaml)"
+        fail(f"--config {config}: no such file, nor a recipe; give a YAML file or one of {', '.join(recipe_names())}")
+    if data is not None:
+        return None, "recipe: PRIMAL's own, imitation replayed from --data (--config NAME or FILE for another)"
+    recipe = default_recipe(dim or 2, pred_step or 0)
+    if recipe is None:  # an unknown dimension: the config's own check names the problem
+        return None, "recipe: PRIMAL's own"
+    return recipe.path, (f"recipe: {recipe.name}, the first leg of the shipped {recipe.model}'s ({recipe.full} in "
+                         f"all; --config primal for PRIMAL's own recipe)")
+
+
 def _config(config: Path | None, overrides: dict):
     from primalctl.config import load_config, load_yaml, replace, to_dict
     from primalctl.models.config import TrainConfig
@@ -85,8 +107,10 @@ def train(
                                           "--config's]", WHAT)] = None,
     preset: Annotated[str | None, _opt("Network size: small (CPU-friendly) or paper. \\[default: small, or the "
                                        "--config's]", WHAT)] = None,
-    config: Annotated[Path | None, _opt("YAML config (docs/training.md); flags override it. \\[default: the "
-                                        "built-in defaults]", WHAT)] = None,
+    config: Annotated[Path | None, _opt("YAML config (docs/training.md), or a recipe's name (primalctl/models/recipes/:"
+                                        " 'primal' is PRIMAL's own); flags override it. \\[default: the recipe of "
+                                        "the shipped model for --dim and --pred-step; with --data, PRIMAL's]",
+                                        WHAT)] = None,
     data: Annotated[Path | None, _opt("Dataset with worlds and expert solutions (solve-expert). \\[default: "
                                       "worlds generated on the fly, PRIMAL's distribution]", WHAT)] = None,
     init: Annotated[Path | None, _opt("Start from this checkpoint's weights (fine-tuning); fresh optimizer and "
@@ -117,6 +141,7 @@ def train(
         trainer = Trainer(None, resume, device=device, resume=True)  # type: ignore[arg-type]
         run_dir = resume
     else:
+        config, origin = _config_file(config, dim, pred_step, data)
         cfg = _config(config, {"dim": dim, "pred_step": pred_step, "model.preset": preset, "workers": workers,
                                "seed": seed, "data": str(data) if data else None,
                                "init": str(init) if init else None})
@@ -128,6 +153,8 @@ def train(
     c = trainer.cfg
     console.print(f"training {'PRIMALc' if c.pred_step else 'PRIMAL'} {c.dim}D, pred_step {c.pred_step}, "
                   f"preset {c.model.preset}, {c.workers} workers, device {trainer.device}; run folder {run_dir}/")
+    if resume is None:
+        console.print(origin)
     console.print(f"worlds: {c.describe_worlds()}")
     if c.data:
         planners = trainer.collector.source.planners

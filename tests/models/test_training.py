@@ -12,7 +12,7 @@ import yaml
 from typer.testing import CliRunner
 
 from primalctl.cli import app
-from primalctl.config import load_config
+from primalctl.config import load_config, to_dict
 from primalctl.errors import ConfigError
 from primalctl.models.checkpoint import CheckpointError, network_from, read_checkpoint
 from primalctl.models.config import TrainConfig
@@ -503,17 +503,48 @@ def test_bad_grid_distributions_name_the_key(world, message):
         tiny(world={**TINY["world"], **world})
 
 
-def test_benchmark_training_configs_load():
-    from pathlib import Path
-
+def test_shipped_recipes_load():
     from primalctl.config import load_yaml
+    from primalctl.shipped import DEFAULT_RECIPES, RECIPES_DIR, SHIPPED_DIR
 
-    bench = Path(__file__).parents[2] / "benchmarks"
-    configs = sorted(bench.glob("learning/*.yaml"))
-    assert len(configs) == 11  # the recipes of the shipped models (docs/results.md)
+    configs = sorted(p for p in RECIPES_DIR.glob("*.yaml") if p.stem != "primal")
+    assert len(configs) == 13  # the recipes of the shipped models (docs/results.md) and their later legs
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
+    assert to_dict(load_yaml(TrainConfig, RECIPES_DIR / "primal.yaml")) == to_dict(TrainConfig())
+    for (dim, prediction), recipe in DEFAULT_RECIPES.items():
+        cfg = load_yaml(TrainConfig, recipe.path)
+        assert (cfg.dim, cfg.pred_step > 0) == (dim, prediction) and (SHIPPED_DIR / recipe.model).is_file()
+
+
+@pytest.mark.parametrize("flags, recipe, pred_step", [
+    ([], "learn-2d-pred0-heuristic", 0), (["--dim", "3", "--pred-step", "2"], "learn-3d-pred2", 2),
+    (["--dim", "3", "--pred-step", "4"], "learn-3d-pred2", 4), (["--config", "primal"], "primal", 0),
+])
+def test_train_without_a_config_runs_the_shipped_models_recipe(tmp_path, flags, recipe, pred_step):
+    """`train --dim 3 --pred-step 2` and nothing else runs the recipe of the shipped 3D PRIMALc, and says so."""
+    from primalctl.config import load_yaml
+
+    out = tmp_path / "r"
+    res = runner.invoke(app, ["train", *flags, "--steps", "1", "--workers", "1", "--device", "cpu", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    assert f"recipe: {recipe}" in res.output
+    saved = load_yaml(TrainConfig, out / "config.yaml")
+    assert saved.pred_step == pred_step
+    if recipe.startswith("learn"):
+        from primalctl.shipped import RECIPES_DIR
+        expected = load_yaml(TrainConfig, RECIPES_DIR / f"{recipe}.yaml")
+        assert saved.world == expected.world and saved.il_mode == expected.il_mode == "dagger"
+    else:
+        assert saved.world.distribution == "primal" and saved.il_mode == "replay"
+
+
+def test_an_unknown_config_name_is_one_line_naming_the_recipes(tmp_path):
+    res = runner.invoke(app, ["train", "--config", "learn-9d", "--out", str(tmp_path / "r")])
+    assert res.exit_code != 0 and "Traceback" not in res.output
+    assert "--config learn-9d: no such file, nor a recipe" in res.output and "learn-3d-pred2" in res.output
+    assert not (tmp_path / "r").exists()
 
 
 @pytest.mark.parametrize("second, first, episodes", [
@@ -530,7 +561,7 @@ def test_later_stage_configs_continue_the_first_stage(second, first, episodes):
 
     from primalctl.config import load_yaml
 
-    learning = Path(__file__).parents[2] / "benchmarks" / "learning"
+    learning = Path(__file__).parents[2] / "primalctl" / "models" / "recipes"
     a = load_yaml(TrainConfig, learning / f"{first}.yaml")
     b = load_yaml(TrainConfig, learning / f"{second}.yaml")
     schedule = ("lr", "lr_adapt_coeff", "lr_episode_offset")

@@ -1,4 +1,4 @@
-# A second stage of benchmarks/learning/learn-2d-pred2-heuristic-neighbours.yaml: the same worlds and losses,
+# A second stage of primalctl/models/recipes/learn-2d-pred2-heuristic-neighbours.yaml: the same worlds and losses,
 # started with --init from the first stage's model, that recipe after 60 minutes and 130,986 episodes (git
 # show 94cd64b:primalctl/models/shipped/primal-2d-pred2-heuristic.pt > START.pt). --init starts fresh counters
 # and a fresh optimizer, so lr and lr_adapt_coeff are set to continue PRIMAL's schedule where the first stage

@@ -4,7 +4,7 @@
 # still), so that the expert labels the states where the unshielded network walks into walls; the learning
 # rate continues the first stage's schedule (lr_episode_offset: its 3,326 episodes). On the two cores:
 #   OMP_NUM_THREADS=1 torchrun --standalone --nproc-per-node 2 --no-python primalctl train \
-#     --config benchmarks/learning/continue-3d-pred0-heuristic-view11.yaml --init STAGE1/checkpoint.pt \
+#     --config primalctl/models/recipes/continue-3d-pred0-heuristic-view11.yaml --init STAGE1/checkpoint.pt \
 #     --out RUN --minutes M --device cpu
 # (stage 2: --init stage 1's model, 47 minutes; stage 3: --init stage 2's, 70 minutes, --seed 3)
 dim: 3

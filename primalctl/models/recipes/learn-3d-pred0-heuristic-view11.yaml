@@ -2,7 +2,7 @@
 # channels and the paper's 11^3 view, on the worlds of learn-3d-pred0-heuristic.yaml (cubes of side 8, 12 and
 # 16 at 0-20%, teams of 4 and 8). On the two cores, data-parallel (the minutes: docs/results.md):
 #   OMP_NUM_THREADS=1 torchrun --standalone --nproc-per-node 2 --no-python primalctl train \
-#     --config benchmarks/learning/learn-3d-pred0-heuristic-view11.yaml --out RUN --minutes M --device cpu
+#     --config primalctl/models/recipes/learn-3d-pred0-heuristic-view11.yaml --out RUN --minutes M --device cpu
 dim: 3
 pred_step: 0
 workers: 8

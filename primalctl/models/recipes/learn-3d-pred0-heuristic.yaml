@@ -2,7 +2,7 @@
 # (world.heuristic: not in PRIMAL; DHC and PRIMAL2 add them) and a 7^3 view, trained on a mixture of cubes of
 # side 8, 12 and 16 at 0-20% with teams of 4 and 8. 33 minutes on the two cores, data-parallel:
 #   OMP_NUM_THREADS=1 torchrun --standalone --nproc-per-node 2 --no-python primalctl train \
-#     --config benchmarks/learning/learn-3d-pred0-heuristic.yaml --out RUN --minutes 33 --device cpu
+#     --config primalctl/models/recipes/learn-3d-pred0-heuristic.yaml --out RUN --minutes 33 --device cpu
 dim: 3
 pred_step: 0
 workers: 8

@@ -5,7 +5,7 @@
 # stage (continue-3d-pred0-heuristic-view11.yaml), at half its learning rate. On the two cores (the minutes:
 # docs/results.md):
 #   OMP_NUM_THREADS=1 torchrun --standalone --nproc-per-node 2 --no-python primalctl train \
-#     --config benchmarks/learning/learn-3d-pred2-heuristic-view11.yaml \
+#     --config primalctl/models/recipes/learn-3d-pred2-heuristic-view11.yaml \
 #     --init primalctl/models/shipped/primal-3d-pred0-heuristic-view11.pt --out RUN --minutes M --device cpu
 dim: 3
 pred_step: 2
