@@ -56,7 +56,8 @@ class MAPFEnv(gym.Env):
         self.copy_obs = copy_obs
         self._fixed_world = self._check_world(world.validate()) if world is not None else None
         cfg = self.config
-        self.spec_obs = ObservationSpec(cfg.dim, cfg.view_size, cfg.pred_steps, cfg.heuristic, cfg.neighbour_goals)
+        self.spec_obs = ObservationSpec(cfg.dim, cfg.view_size, cfg.pred_steps, cfg.heuristic, cfg.neighbour_goals,
+                                        cfg.goal_clip)
         self.observer = Observer(self.spec_obs, cfg.num_agents)
         n = cfg.num_agents
         self.observation_space = spaces.Dict({

@@ -38,6 +38,8 @@ class EnvConfig:
     heuristic: bool = False
     # the other-agents'-goals channel as PRIMAL fills it: the goals of the agents in view (docs/training.md)
     neighbour_goals: bool = False
+    # the goal vector's distance clipped at this many view sides (0: not clipped; core/observation.py)
+    goal_clip: float = 0.0
     training: bool = False
     blocking: bool = False
     blocking_threshold: int = 10
@@ -55,6 +57,8 @@ class EnvConfig:
             problems.append(f"view_size: {self.view_size} must be odd and at least 3")
         if self.max_steps < 1:
             problems.append(f"max_steps: {self.max_steps} must be at least 1")
+        if self.goal_clip < 0:
+            problems.append(f"goal_clip: {self.goal_clip} must be 0 (off) or a positive number of view sides")
         if self.pred_steps < 0:
             problems.append(f"pred_steps: {self.pred_steps} must be 0 or more")
         if self.blocking_threshold < 0:

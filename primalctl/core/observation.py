@@ -9,7 +9,9 @@ View channels (binary, side V = ``view_size``, centred on the agent, V x V in 2D
 Channel 2 marks every other agent's goal cell inside the view, or, with ``neighbour_goals`` (PRIMAL's
 "neighbors' goals", as its code fills them), the goal of every other agent standing in the view, clamped
 onto the view border when it lies outside.
-Goal vector: unit direction to the own goal (D numbers, zeros on the goal) and the Euclidean distance.
+Goal vector: unit direction to the own goal (D numbers, zeros on the goal) and the Euclidean distance, with
+``goal_clip`` > 0 clipped at that many view sides (farther goals all look that far: a network trained on small
+worlds never saw a farther one, and large worlds then stay within what it learned).
 Valid actions: stay always; a move is valid unless it enters an obstacle, leaves the map, enters a cell
 another agent stands on, or (training only) returns to the cell the agent left on the previous step.
 """
@@ -37,6 +39,7 @@ class ObservationSpec:
     pred_steps: int = 0
     heuristic: bool = False
     neighbour_goals: bool = False
+    goal_clip: float = 0.0  # the goal distance's ceiling in view sides (0: none)
 
     @property
     def heuristic_channel(self) -> int:
@@ -65,12 +68,19 @@ class ObservationSpec:
             out["heuristic"] = True
         if self.neighbour_goals:  # absent means off, as above
             out["neighbour_goals"] = True
+        if self.goal_clip:  # absent means none, as above
+            out["goal_clip"] = self.goal_clip
         return out
 
     @classmethod
     def from_dict(cls, d: dict) -> ObservationSpec:
         return cls(d["dim"], d["view_size"], d["pred_steps"], bool(d.get("heuristic", False)),
-                   bool(d.get("neighbour_goals", False)))
+                   bool(d.get("neighbour_goals", False)), float(d.get("goal_clip", 0.0)))
+
+    def clip_goals(self, goal: np.ndarray) -> None:
+        """Apply ``goal_clip`` in place to goal vectors (N, D + 1) as the native core writes them."""
+        if self.goal_clip:
+            np.minimum(goal[:, -1], self.goal_clip * self.view_size, out=goal[:, -1])
 
 
 class Observer:
@@ -90,6 +100,7 @@ class Observer:
         grid = occ.grid
         _native.observe(grid.blocked, grid.pad, self.radius, occ.occ, goal_owner, occ.cells, goal_cells,
                         prev_cells, self.view, self.goal, self.valid, self.spec.neighbour_goals)
+        self.spec.clip_goals(self.goal)
 
     def heuristic(self, occ: Occupancy, cells: np.ndarray, goal_dist: np.ndarray) -> None:
         """Fill the heuristic channels for agents standing at ``cells`` (goal_dist: (N, volume) distances)."""

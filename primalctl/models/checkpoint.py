@@ -28,7 +28,7 @@ class CheckpointError(PrimalError):
 
 def spec_of(cfg: TrainConfig) -> ObservationSpec:
     return ObservationSpec(cfg.dim, cfg.world.view_size, cfg.pred_step, cfg.world.heuristic,
-                           cfg.world.neighbour_goals)
+                           cfg.world.neighbour_goals, cfg.world.goal_clip)
 
 
 def save_checkpoint(path: Path, *, net: PrimalNet, optimizer: torch.optim.Optimizer | None, cfg: TrainConfig,
@@ -88,11 +88,20 @@ def network_from(payload: dict[str, Any], *, dim: int | None = None, pred_step: 
     return net, cfg
 
 
-def export_model(src: str | Path, dst: str | Path) -> Path:
+def export_model(src: str | Path, dst: str | Path, goal_clip: float | None = None) -> Path:
     """A small inference-only copy of a checkpoint (weights, config, spec, counters; no optimizer state),
     e.g. to ship as ``primalctl/models/shipped/primal-<dim>d-pred<N>.pt``. Where the run kept a weight
-    average, the copy's weights are the average (what eval uses) and the training weights are dropped."""
+    average, the copy's weights are the average (what eval uses) and the training weights are dropped.
+    ``goal_clip``: the copy observes with this ceiling on the goal distance (``world.goal_clip``, in view sides;
+    0 removes it), written into its config and observation spec alike; the weights are the same."""
     payload = read_checkpoint(src)
+    if goal_clip is not None:
+        if goal_clip < 0:
+            raise ConfigError(f"goal_clip: {goal_clip} must be 0 (off) or a positive number of view sides")
+        payload["config"] = {**payload["config"], "world": {**payload["config"]["world"], "goal_clip": goal_clip}}
+        spec = dict(payload["obs_spec"])
+        spec.pop("goal_clip", None)
+        payload["obs_spec"] = {**spec, **({"goal_clip": goal_clip} if goal_clip else {})}
     if payload.get("ema") is not None:
         payload["model"] = payload["ema"]
     payload.pop("ema", None)

@@ -102,12 +102,17 @@ class WorldConfig:
     # uniform worlds rarely show at small team sizes. The count per world is the share times the team,
     # rounded up or down at random to keep the mean; at least one agent moves. 0: off (uniform placement)
     on_goal: float = 0.0
+    # the goal vector's distance clipped at this many view sides (0: not; core/observation.py): beyond it every
+    # goal looks equally far, so a model trained on small worlds sees large ones within what it learned
+    goal_clip: float = 0.0
     # how the training environment applies a joint move (docs/collision-model.md): "sequential" is PRIMAL's test
     # protocol, which eval --shield none steps with, so unshielded DAgger episodes reach the states it reaches
     collision_system: Literal["block_both", "priority", "sequential"] = "block_both"
 
     def _check(self) -> list[str]:
         p = []
+        if self.goal_clip < 0:
+            p.append(f"goal_clip: {self.goal_clip} must be 0 (off) or a positive number of view sides, e.g. 1.5")
         if not 0.0 <= self.on_goal < 1.0:
             p.append(f"on_goal: {self.on_goal} must be a share in [0, 1), e.g. 0.25 (0 turns it off)")
         if self.on_goal and self.distribution == "primal":

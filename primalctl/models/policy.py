@@ -52,7 +52,7 @@ class ModelPolicy:
     def env_kwargs(self) -> dict:
         """Keywords for MAPFEnv that match what the network was trained on."""
         return {"view_size": self.spec.view_size, "pred_steps": self.spec.pred_steps, "heuristic": self.spec.heuristic,
-                "neighbour_goals": self.spec.neighbour_goals}
+                "neighbour_goals": self.spec.neighbour_goals, "goal_clip": self.spec.goal_clip}
 
     def reset(self, env: MAPFEnv) -> None:
         if env.spec_obs != self.spec:

@@ -31,6 +31,7 @@ class MirrorObserver:
         grid, occ, obs = env.grid, env.occ, self.observer
         _native.observe(grid.blocked, grid.pad, self.radius, occ.occ, env.goal_owner, cells, env.goal_cells, None,
                         obs.view, obs.goal, obs.valid, env.spec_obs.neighbour_goals)
+        env.spec_obs.clip_goals(obs.goal)
         real = occ.cells
         moved = np.flatnonzero(cells != real)
         if moved.size:  # the agent's own real cell is empty in its mirror

@@ -176,7 +176,7 @@ class Collector:
         w = self.cfg.world
         return MAPFEnv(world=world, view_size=w.view_size, max_steps=w.max_steps, pred_steps=self.cfg.pred_step,
                        heuristic=w.heuristic, neighbour_goals=w.neighbour_goals,
-                       collision_system=w.collision_system, training=back_rule, blocking=True,
+                       goal_clip=w.goal_clip, collision_system=w.collision_system, training=back_rule, blocking=True,
                        rewards=to_dict(self.cfg.rewards), copy_obs=False)
 
     def _start(self, slot: Slot, imitation: bool = False) -> None:

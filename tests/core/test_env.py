@@ -120,6 +120,27 @@ def test_observation_spec_without_neighbour_goals_reads_as_before():
     assert ObservationSpec.from_dict(spec.to_dict()) == spec
 
 
+def test_goal_clip_caps_the_goal_distance_in_view_sides_and_keeps_the_direction():
+    from primalctl.core.observation import ObservationSpec
+
+    rows = ["A" + "." * 9, "." * 10, "." * 10, "." * 9 + "a", "B.b" + "." * 7]
+    world = world_from_ascii("\n".join(rows))
+    plain = MAPFEnv(world=world, view_size=5).reset()[0]["goal"]
+    clipped_env = MAPFEnv(world=world, view_size=5, goal_clip=1.2)
+    clipped = clipped_env.reset()[0]["goal"]
+    np.testing.assert_allclose(plain[0, -1], np.hypot(3, 9), rtol=1e-6)
+    np.testing.assert_allclose(clipped[0], [*plain[0, :2], 6.0], rtol=1e-6)  # 1.2 view sides of 5 cells
+    np.testing.assert_allclose(clipped[1], plain[1])  # B's goal, 2 cells away, is within the clip
+    # the clip holds after steps too, and travels with the spec (absent: none, as before)
+    clipped = clipped_env.step(np.zeros(2, dtype=np.int64))[0]["goal"]
+    assert clipped[0, -1] == pytest.approx(6.0)
+    assert clipped_env.spec_obs.to_dict()["goal_clip"] == 1.2
+    assert ObservationSpec.from_dict(clipped_env.spec_obs.to_dict()) == clipped_env.spec_obs
+    assert "goal_clip" not in MAPFEnv(world=world, view_size=5).spec_obs.to_dict()
+    with pytest.raises(ConfigError, match="goal_clip"):
+        MAPFEnv(world=world, view_size=5, goal_clip=-1.0)
+
+
 def test_observation_in_3d_cell_by_cell():
     world = world_from_ascii("""
     A.

@@ -189,6 +189,26 @@ def test_sigkill_between_checkpoints_loses_only_the_unsaved_updates_and_resume_c
     assert rows() == list(range(1, final["updates"] + 1))  # no update logged twice, none missing
 
 
+def test_goal_clip_is_trained_with_saved_and_changed_on_export(tmp_path):
+    """world.goal_clip reaches the training environment (PRIMALc's mirror observations too) and the checkpoint;
+    export_model can set or remove it, in the config and the spec alike, and eval's policy observes with it."""
+    from primalctl.models.checkpoint import export_model
+
+    tr = Trainer(tiny(pred_step=1, world={**TINY["world"], "goal_clip": 0.5}), tmp_path / "run", device="cpu")
+    tr.train(Budget(steps=40))
+    assert tr.collector.slots[0].env.spec_obs.goal_clip == 0.5
+    payload = read_checkpoint(tmp_path / "run" / "checkpoint.pt")
+    assert payload["obs_spec"]["goal_clip"] == 0.5 and payload["config"]["world"]["goal_clip"] == 0.5
+    for clip in (None, 0.0, 2.0):
+        out = export_model(tmp_path / "run" / "checkpoint.pt", tmp_path / f"m{clip}.pt", goal_clip=clip)
+        policy = load_policy(out, dim=2, pred_step=1, device="cpu")
+        assert policy.env_kwargs()["goal_clip"] == (0.5 if clip is None else clip)
+        network_from(read_checkpoint(out))  # spec and config agree
+    with pytest.raises(ConfigError, match="goal_clip"):
+        export_model(tmp_path / "run" / "checkpoint.pt", tmp_path / "bad.pt", goal_clip=-1.0)
+    assert not (tmp_path / "bad.pt").exists()
+
+
 def _corridor_env(starts, goals):
     import numpy as np
 
