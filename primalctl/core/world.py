@@ -81,15 +81,22 @@ class World:
         self._grid.append(grid)
         return grid
 
-    def with_agents(self, starts: np.ndarray, goals: np.ndarray) -> World:
+    def with_agents(self, starts: np.ndarray, goals: np.ndarray, *, sound: bool = False) -> World:
         """The same obstacle grid with other starts and goals, sharing this world's padded grids (and so their
-        connected components): the expert's per-state searches in DAgger build one of these per call."""
+        connected components): the expert's per-state searches in DAgger build one of these per call.
+        ``sound``: the caller vouches that ``validate`` would pass (the cells an environment's agents stand on,
+        distinct and free, each reached from its start and so connected to its goal, with the goals of a sound
+        world), and ``validate`` returns at once; it was a tenth of a DAgger update."""
         other = World(self.obstacles, starts, goals, self.name)
         object.__setattr__(other, "_grid", self._grid)
+        if sound:
+            object.__setattr__(other, "_sound", True)
         return other
 
     def validate(self) -> World:
         """Raise WorldError naming the first agent and cell at fault; return self when the world is sound."""
+        if self.__dict__.get("_sound"):
+            return self
         for name, cells in (("start", self.starts), ("goal", self.goals)):
             _check_inside(self.obstacles, cells, name)
             _check_unique(self.obstacles.shape, cells, name)

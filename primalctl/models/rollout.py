@@ -60,7 +60,8 @@ def in_row_major(world, pos: np.ndarray, plan) -> np.ndarray | None:
     in row-major order of ``pos`` and returned in their own order: a plan that does not depend on how the agents
     are numbered, which no agent can see."""
     order = np.lexsort(pos.T[::-1])
-    paths = plan(world.with_agents(pos[order], world.goals[order]))
+    # the environment's cells: distinct, free, each connected to its goal (``with_agents``: sound)
+    paths = plan(world.with_agents(pos[order], world.goals[order], sound=True))
     return None if paths is None else paths[:, np.argsort(order)]
 
 

@@ -130,3 +130,18 @@ def test_make_way_worlds_put_agents_at_home_on_the_others_shortest_paths():
     plain = random_world(np.random.default_rng(0), 2, 6, 0.1, 3)
     for a, b in ((same.obstacles, plain.obstacles), (same.starts, plain.starts), (same.goals, plain.goals)):
         np.testing.assert_array_equal(a, b)
+
+
+def test_with_agents_validates_unless_the_caller_vouches_for_the_cells():
+    import numpy as np
+
+    from primalctl.core.world import World
+    from primalctl.errors import WorldError
+
+    world = World(np.zeros((3, 3), dtype=bool), np.array([[0, 0], [2, 2]]), np.array([[0, 2], [2, 0]]))
+    clash = np.array([[1, 1], [1, 1]])
+    with pytest.raises(WorldError, match="share the start cell"):
+        world.with_agents(clash, world.goals).validate()
+    # DAgger's labeller passes the environment's cells, which are sound by construction: no second check
+    trusted = world.with_agents(np.array([[1, 1], [0, 1]]), world.goals, sound=True)
+    assert trusted.validate() is trusted and trusted.padded() is world.padded()
