@@ -13,12 +13,21 @@ import numpy as np
 from primalctl.core.grid import PaddedGrid
 from primalctl.errors import WorldError
 
+PRIMAL_LARGEST_SIDE = 160  # the largest world of PRIMAL's test grid, where its step limit stops growing
+
 
 def step_limit(shape: tuple[int, ...] | list[int]) -> int:
-    """PRIMAL's step limit by world side: 256, 384 from side 80, 512 from side 160 (evaluation's episodes,
-    solve-expert's LaCAM fallback and DAgger's LaCAM labels all stop there)."""
+    """The step limit of a world of this shape (evaluation's episodes, solve-expert's LaCAM fallback and DAgger's
+    LaCAM labels all stop there): PRIMAL's where its test grid defines it, by the largest side: 256, 384 from
+    side 80, 512 from side 160. Beyond side 160 it grows with the world as PRIMAL's 512 at 160x160 does: 512
+    steps per 318, the longest shortest path of an empty 160x160 world (the sum of its sides less one each),
+    so about 1.6 times the longest shortest path of the empty world of this shape (a 500x500 world: 1,607)."""
     side = max(shape)
-    return 256 + 128 * int(side >= 80) + 128 * int(side >= 160)
+    limit = 256 + 128 * int(side >= 80) + 128 * int(side >= PRIMAL_LARGEST_SIDE)
+    if side > PRIMAL_LARGEST_SIDE:
+        diameter = sum(int(s) - 1 for s in shape)
+        limit = max(limit, -(-512 * diameter // (2 * (PRIMAL_LARGEST_SIDE - 1))))
+    return limit
 
 
 def _fmt(cell: np.ndarray) -> str:

@@ -28,6 +28,10 @@ def test_suite_cut_down():
 
 def test_step_limits_by_size():
     assert [step_limit((s, s)) for s in (10, 20, 40, 80, 160)] == [256, 256, 256, 384, 512]
+    # beyond PRIMAL's grid it grows with the world, as 512 steps per 318 of the empty world's longest path
+    assert [step_limit((s, s)) for s in (161, 320, 500)] == [516, 1028, 1607]
+    assert step_limit((500, 40)) == max(512, -(-512 * 538 // 318)) == 867
+    assert step_limit((200, 200, 200)) == 962  # 3D: the longest path of a cube is three sides long
 
 
 def test_world_fit_for_a_thousand_agents():
