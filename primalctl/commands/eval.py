@@ -16,6 +16,7 @@ def _run(spec, policy, out: Path):
     from primalctl.evaluation.pipeline import evaluate, resumable_cells, run_fingerprint
     from primalctl.evaluation.report import cell_line
 
+    out.mkdir(parents=True, exist_ok=True)  # only now that every check has passed: a refused run leaves nothing
     journal = Journal(out, run_fingerprint(spec))
     ready = resumable_cells(spec, journal)
     if ready:
@@ -58,17 +59,21 @@ def _opt(help: str, panel: str, *names: str) -> typer.models.OptionInfo:
 def eval_cmd(
     policy: Annotated[str, _opt("'model' (a trained network), 'pibt' (PIBT: shortest-path preferences under the "
                                 "shield, no network) or 'shortest-path' (greedy steps, no shield).", POLICY)] = "model",
-    checkpoint: Annotated[Path | None, _opt("Checkpoint of a `train` run. \\[default: the shipped model for --dim, "
-                                            "--pred-step and --heuristic]", POLICY)] = None,
-    dim: Annotated[int, _opt("World dimension: 2 or 3.", WORLDS)] = 2,
-    pred_step: Annotated[int, _opt("PRIMALc prediction steps of the model (0: PRIMAL).", POLICY)] = 0,
+    checkpoint: Annotated[Path | None, _opt("Checkpoint of a `train` run; --dim, --pred-step, --heuristic and "
+                                            "--view default to what it was trained with, and one given must agree. "
+                                            "\\[default: the shipped model for --dim, --pred-step, --heuristic and "
+                                            "--view]", POLICY)] = None,
+    dim: Annotated[int | None, _opt("World dimension: 2 or 3. \\[default: the checkpoint's, else 2; --data and "
+                                    "--map worlds have their own]", WORLDS)] = None,
+    pred_step: Annotated[int | None, _opt("PRIMALc prediction steps of the model (0: PRIMAL). \\[default: the "
+                                          "checkpoint's, else 0]", POLICY)] = None,
     heuristic: Annotated[bool | None, _opt("The shipped model trained with heuristic channels (not in PRIMAL), or "
-                                           "with --no-heuristic the one with PRIMAL's own observation; with "
-                                           "--checkpoint, --heuristic insists that it observes them. \\[default: "
-                                           "heuristic in 2D, PRIMAL's observation in 3D]", POLICY,
-                                           "--heuristic/--no-heuristic")] = None,
+                                           "with --no-heuristic the one with PRIMAL's own observation. \\[default: "
+                                           "the checkpoint's, else heuristic in 2D, PRIMAL's observation in 3D]",
+                                           POLICY, "--heuristic/--no-heuristic")] = None,
     view: Annotated[int | None, _opt("The shipped model with this view side (3D: 7, or the paper's 11 with "
-                                     "--heuristic). \\[default: 7 in 3D, 11 in 2D]", POLICY)] = None,
+                                     "--heuristic). \\[default: the checkpoint's, else 7 in 3D, 11 in 2D]",
+                                     POLICY)] = None,
     shield: Annotated[str | None, _opt("How preferences become moves: 'pibt' (the collision shield, one step at a "
                                        "time), 'lacam' (a LaCAM search over whole plans with the same shield), or "
                                        "'none' (each agent's first choice, applied in index order: PRIMAL's test). "
@@ -134,7 +139,7 @@ def eval_cmd(
     from primalctl.evaluation.baseline import BaselineSpec
     from primalctl.evaluation.errors import EvaluationError
     from primalctl.evaluation.pipeline import EvalSpec
-    from primalctl.evaluation.plan import plan_outputs, policy_for
+    from primalctl.evaluation.plan import check_dimension, model_choice, plan_outputs, policy_for
     from primalctl.evaluation.report import results_table
     from primalctl.evaluation.sources import WorldRequest, build_cells
 
@@ -142,16 +147,18 @@ def eval_cmd(
     collision_system = collision_system or ("sequential" if unshielded else "block_both")
     if collision_system not in COLLISION_SYSTEMS:
         raise EvaluationError(f"--collision-system {collision_system!r} is not one of {', '.join(COLLISION_SYSTEMS)}")
-    cells, note = build_cells(WorldRequest(dim, size, density, agents, episodes, seed, max_steps, data, map_file,
-                                           scen, suite, suite_max_size, suite_max_agents))
+    model = model_choice(policy, checkpoint, dim, pred_step, heuristic, view)  # a checkpoint fills in those unset
+    cells, note = build_cells(WorldRequest(model.dim, size, density, agents, episodes, seed, max_steps, data,
+                                           map_file, scen, suite, suite_max_size, suite_max_agents))
+    check_dimension(cells, model)
     plan_outputs(out, save_paths, animate, workers)
-    factory, built = policy_for(policy, cells, checkpoint, pred_step, device, sample, bf16, heuristic, temperature,
-                                shield, lacam_nodes, lacam_refine, view)
+    factory, built = policy_for(policy, cells, checkpoint, model.pred_step, device, sample, bf16, model.heuristic,
+                                temperature, shield, lacam_nodes, lacam_refine, model.view)
     if note:
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None
     keep = -1 if save_paths is not None else animate
-    spec = EvalSpec(factory, built.name, cells, pred_step if policy == "model" else 0, workers, keep, base,
+    spec = EvalSpec(factory, built.name, cells, model.pred_step if policy == "model" else 0, workers, keep, base,
                     collision_system)
     result, journal = _run(spec, built, out)
     console.print(results_table(result, f"primalctl eval: {built.name}"))

@@ -13,8 +13,12 @@ function and its keyword arguments, both picklable) and each worker builds its o
 from __future__ import annotations
 
 import hashlib
+import importlib
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import ModuleType
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
@@ -22,6 +26,7 @@ import numpy as np
 from primalctl.core.baselines import ShortestPathPolicy
 from primalctl.core.env import MAPFEnv
 from primalctl.core.grid import action_deltas
+from primalctl.core.observation import ObservationSpec
 from primalctl.core.shield import DistanceRanker
 from primalctl.core.world import World
 from primalctl.errors import PrimalError
@@ -146,30 +151,56 @@ def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
     return ExpertReplay(paths)
 
 
+def _models(module: str) -> ModuleType:
+    """``primalctl.models.<module>``, or a one-line error where torch (or the models package) is not installed."""
+    try:
+        return importlib.import_module(f"primalctl.models.{module}")
+    except ModuleNotFoundError as exc:
+        missing = exc.name or "primalctl.models"
+        raise EvaluationError(f"the model policy needs {missing}, which is not installed here; "
+                              "use --policy pibt or install primalctl with torch") from None
+
+
+@contextmanager
+def _reading(path: Path | None) -> Iterator[None]:
+    """Library errors pass; whatever else a corrupt file makes its reader raise becomes one line naming it."""
+    try:
+        yield
+    except PrimalError:
+        raise
+    except Exception as exc:
+        first = (str(exc).splitlines() or [""])[0]
+        raise EvaluationError(f"checkpoint {path or '(shipped)'} cannot be loaded ({type(exc).__name__}: {first}); "
+                              "give a checkpoint written by `primalctl train`") from None
+
+
+def _existing(checkpoint: str | Path) -> Path:
+    path = Path(checkpoint)
+    if not path.is_file():
+        raise EvaluationError(f"checkpoint {path} does not exist; give a train run's checkpoint.pt")
+    return path
+
+
+def checkpoint_observation(checkpoint: str | Path) -> ObservationSpec:
+    """What a checkpoint's network observes (dimension, view side, prediction maps, heuristic channels), read
+    from its observation spec: the values eval takes for the flags left out."""
+    path = _existing(checkpoint)
+    observation_of = _models("checkpoint").observation_of
+    with _reading(path):
+        return observation_of(path)
+
+
 def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool,
                  bf16: bool = False, heuristic: bool = False, temperature: float = 1.0, shield: str = "lacam",
                  lacam_nodes: int = 0, lacam_refine: int = 0, view: int | None = None) -> BatchPolicy:
     """The trained model (``primalctl.models.policy.load_policy``; checkpoint None: the shipped one, ``heuristic``:
     the one with heuristic channels) under ``shield``: 'pibt' or 'lacam' (its preferences, distance first:
     ``DistanceGuided``), or 'none' (its own first choice; refused moves stay, PRIMAL's protocol)."""
-    path = Path(checkpoint) if checkpoint is not None else None
-    if path is not None and not path.is_file():
-        raise EvaluationError(f"checkpoint {path} does not exist; give a train run's checkpoint.pt")
-    try:
-        from primalctl.models.policy import load_policy
-    except ModuleNotFoundError as exc:
-        missing = exc.name or "primalctl.models"
-        raise EvaluationError(f"the model policy needs {missing}, which is not installed here; "
-                              "use --policy pibt or install primalctl with torch") from None
-    try:
+    path = _existing(checkpoint) if checkpoint is not None else None
+    load_policy = _models("policy").load_policy
+    with _reading(path):
         model = load_policy(path, dim=dim, pred_step=pred_step, device=device, sample=sample, bf16=bf16,
                             heuristic=heuristic, temperature=temperature, view=view)
-    except PrimalError:
-        raise
-    except Exception as exc:  # a corrupt file surfaces as whatever its reader raises
-        first = (str(exc).splitlines() or [""])[0]
-        raise EvaluationError(f"checkpoint {path or '(shipped)'} cannot be loaded ({type(exc).__name__}: {first}); "
-                              "give a checkpoint written by `primalctl train`") from None
     if shield == "none":
         return model
     return shielded(DistanceGuided(model), shield, lacam_nodes, model.name, lacam_refine)

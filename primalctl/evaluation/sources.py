@@ -20,7 +20,7 @@ DEFAULT_DENSITY = 0.1  # with --size (the environment's default)
 
 @dataclass(frozen=True)
 class WorldRequest:
-    dim: int = 2
+    dim: int | None = None  # None: 2 for generated worlds and the suite; --data/--map worlds have their own
     size: int | None = None
     density: float | None = None
     agents: int | None = None
@@ -40,7 +40,7 @@ class WorldRequest:
             raise EvaluationError(f"{' and '.join(chosen)} exclude each other: give one source of worlds")
         if self.scen is not None and self.map is None:
             raise EvaluationError("--scen needs its --map FILE.map")
-        if self.dim not in (2, 3):
+        if self.dim is not None and self.dim not in (2, 3):
             raise EvaluationError(f"--dim {self.dim} is not supported: use 2 or 3")
         for name, value in (("--size", self.size), ("--agents", self.agents), ("--episodes", self.episodes),
                             ("--max-steps", self.max_steps)):
@@ -50,21 +50,26 @@ class WorldRequest:
             check_density(self.density)
         return self
 
+    @property
+    def world_dim(self) -> int:
+        """The dimension of generated worlds."""
+        return 2 if self.dim is None else self.dim
+
 
 def _generated(req: WorldRequest) -> tuple[list[CellWorlds], str | None]:
     if req.agents is None:
         raise EvaluationError("give --agents N (or --data DATASET.h5, --map FILE.map, --suite primal)")
     note = None
-    size, density = req.size, req.density
+    dim, size, density = req.world_dim, req.size, req.density
     if size is None:
-        size, fit_density = fit_world(req.dim, req.agents)
+        size, fit_density = fit_world(dim, req.agents)
         density = fit_density if density is None else density
-        shape = "x".join([str(size)] * req.dim)
-        note = (f"world chosen for {req.agents} agents: {req.dim}D {shape}, density {density} (agents fill at most "
+        shape = "x".join([str(size)] * dim)
+        note = (f"world chosen for {req.agents} agents: {dim}D {shape}, density {density} (agents fill at most "
                 f"1/{round(1 / FIT_FILL)} of the cells, like PRIMAL's largest test); set --size/--density to choose")
     density = DEFAULT_DENSITY if density is None else density
     episodes = req.episodes or DEFAULT_EPISODES
-    return [generated_cell(req.dim, size, density, req.agents, episodes, req.seed, req.max_steps)], note
+    return [generated_cell(dim, size, density, req.agents, episodes, req.seed, req.max_steps)], note
 
 
 def _suite(req: WorldRequest) -> list[CellWorlds]:
@@ -73,12 +78,13 @@ def _suite(req: WorldRequest) -> list[CellWorlds]:
     if req.size is not None or req.agents is not None or req.density is not None:
         raise EvaluationError("--suite primal sets sizes, densities and teams itself; "
                               "cut it down with --suite-max-size and --suite-max-agents")
-    cells = primal_suite(req.dim, req.suite_max_size, req.suite_max_agents)
+    dim = req.world_dim
+    cells = primal_suite(dim, req.suite_max_size, req.suite_max_agents)
     if not cells:
         raise EvaluationError("--suite-max-size/--suite-max-agents leave no cell of the suite (smallest: side 10, "
                               "4 agents)")
     episodes = req.episodes or DEFAULT_EPISODES
-    return [generated_cell(req.dim, c.size, c.density, c.agents, episodes, req.seed, req.max_steps) for c in cells]
+    return [generated_cell(dim, c.size, c.density, c.agents, episodes, req.seed, req.max_steps) for c in cells]
 
 
 def build_cells(req: WorldRequest) -> tuple[list[CellWorlds], str | None]:

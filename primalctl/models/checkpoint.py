@@ -63,6 +63,15 @@ def read_checkpoint(path: str | Path) -> dict[str, Any]:
     return payload
 
 
+def observation_of(path: str | Path) -> ObservationSpec:
+    """What the network of the checkpoint at ``path`` observes (its saved observation spec), without building it."""
+    saved = read_checkpoint(path).get("obs_spec")
+    if not isinstance(saved, dict):
+        raise CheckpointError(f"{path} holds no observation spec ('obs_spec'); give a checkpoint written by "
+                              "`primalctl train`")
+    return ObservationSpec.from_dict(saved)
+
+
 def network_from(payload: dict[str, Any], *, dim: int | None = None, pred_step: int | None = None,
                  what: str = "the checkpoint", averaged: bool = True) -> tuple[PrimalNet, TrainConfig]:
     """Rebuild the network of a checkpoint payload, checked against the requested dim / pred_step; with the

@@ -154,6 +154,7 @@ def test_two_workers_give_the_same_results(tmp_path):
 ])
 def test_bad_input_gives_one_line(tmp_path, args, fragment):
     one_line_error(run_eval(*args, "--out", tmp_path / "e"), fragment)
+    assert not (tmp_path / "e").exists()  # a refused command leaves nothing behind, not even the folder
 
 
 def test_unknown_policy_and_missing_checkpoint(tmp_path):
@@ -227,9 +228,9 @@ def test_view_flag_picks_a_shipped_model_by_its_view_side(tmp_path):
     one_line_error(res, "with heuristic channels and a 13-cell view")
     res = runner.invoke(app, ["eval", "--view", "4", "--agents", "2", "--size", "5", "--out", str(tmp_path / "e")])
     one_line_error(res, "--view 4 must be an odd side")
-    res = runner.invoke(app, ["eval", "--checkpoint", str(shipped_model_path(2, 0)), "--view", "11", "--agents", "2",
+    res = runner.invoke(app, ["eval", "--checkpoint", str(shipped_model_path(2, 0)), "--view", "7", "--agents", "2",
                               "--size", "5", "--out", str(tmp_path / "e")])
-    one_line_error(res, "--view picks a shipped model")
+    one_line_error(res, "was trained with view side 11, not --view 7; leave out --view")
     res = run_eval("--policy", "pibt", "--view", 11, "--agents", 2, "--size", 5, "--out", tmp_path / "e")
     one_line_error(res, "--view is for --policy model")
 
@@ -242,11 +243,75 @@ def test_corrupt_checkpoint_is_a_one_line_error(tmp_path):
     one_line_error(res, str(bad))
 
 
-class FakeModels:
-    """Stands in for primalctl.models.policy: records load_policy's arguments, checks the prediction channels."""
+def test_a_checkpoint_brings_its_pred_step_dim_view_and_heuristic_channels(tmp_path):
+    """With --checkpoint, the options left out take what it was trained with: a PRIMALc checkpoint runs without
+    --pred-step, a 3D one draws 3D worlds without --dim (generated and the suite alike) and takes a 3D dataset."""
+    from primalctl.shipped import shipped_model_path
 
-    def __init__(self, fail=None):
+    tiny = ["--agents", "3", "--episodes", "1", "--shield", "none"]
+    ok(runner.invoke(app, ["eval", "--checkpoint", str(shipped_model_path(2, 2, heuristic=True)), "--size", "6",
+                           *tiny, "--out", str(tmp_path / "p2")]))
+    cell = json.loads((tmp_path / "p2" / "results.json").read_text())[0]
+    assert cell["policy"].startswith("PRIMALc + heuristic channels (primal-2d-pred2-heuristic.pt"), cell["policy"]
+    ok(runner.invoke(app, ["eval", "--checkpoint", str(shipped_model_path(3, 2, heuristic=True, view=11)),
+                           "--size", "5", "--max-steps", "12", *tiny, "--out", str(tmp_path / "d3")]))
+    cell = json.loads((tmp_path / "d3" / "results.json").read_text())[0]
+    assert cell["dim"] == 3 and cell["shape"] == [5, 5, 5], cell
+    assert "primal-3d-pred2-heuristic-view11.pt" in cell["policy"]
+    data = tmp_path / "w3.h5"
+    ok(runner.invoke(app, ["gen-maps", "--dim", "3", "--size", "5", "--agents", "2", "--count", "1",
+                           "--out", str(data)]))
+    ok(runner.invoke(app, ["eval", "--checkpoint", str(shipped_model_path(3, 0)), "--data", str(data),
+                           "--shield", "none", "--max-steps", "12", "--out", str(tmp_path / "data3")]))
+    assert json.loads((tmp_path / "data3" / "results.json").read_text())[0]["dim"] == 3
+    ok(runner.invoke(app, ["eval", "--checkpoint", str(shipped_model_path(3, 0)), "--suite", "primal",
+                           "--suite-max-size", "10", "--suite-max-agents", "4", "--episodes", "1", "--max-steps", "12",
+                           "--shield", "none", "--out", str(tmp_path / "suite3")]))
+    cells = json.loads((tmp_path / "suite3" / "results.json").read_text())
+    assert [c["shape"] for c in cells] == [[10, 10, 10]] * 4
+
+
+@pytest.mark.parametrize("model, args, fragment", [
+    ((2, 2, True, None), ["--pred-step", "0"], "was trained with pred_step 2, not --pred-step 0; leave out "
+                                               "--pred-step (eval reads it from the checkpoint) or give another"),
+    ((3, 0, False, None), ["--dim", "2", "--pred-step", "2"], "was trained for 3D with pred_step 0, not --dim 2 "
+                                                              "--pred-step 2; leave out --dim and --pred-step"),
+    ((2, 0, True, None), ["--no-heuristic"], "was trained with heuristic channels, not --no-heuristic"),
+    ((2, 0, False, None), ["--heuristic"], "was trained without heuristic channels, not --heuristic"),
+    ((3, 0, True, 11), ["--view", "7"], "was trained with view side 11, not --view 7"),
+    ((3, 0, False, None), ["--map", "maze-33x33"], "was trained for 3D, not the 2D worlds of --map maze-33x33.map; "
+                                                   "give 3D worlds or another checkpoint"),
+])
+def test_an_option_contradicting_the_checkpoint_is_refused_in_one_line_leaving_nothing(tmp_path, model, args,
+                                                                                        fragment):
+    from primalctl.shipped import shipped_model_path
+
+    ckpt = shipped_model_path(*model)
+    res = runner.invoke(app, ["eval", "--checkpoint", str(ckpt), "--agents", "3", *args,
+                              *(["--size", "5"] if "--map" not in args else []), "--episodes", "1",
+                              "--out", str(tmp_path / "e")])
+    one_line_error(res, f"{ckpt} {fragment}")
+    assert not (tmp_path / "e").exists()
+
+
+def test_dim_contradicting_the_worlds_of_a_map_is_refused(tmp_path):
+    res = run_eval("--dim", 3, "--map", "maze-33x33", "--agents", 2, "--out", tmp_path / "e")
+    one_line_error(res, "--dim 3 contradicts the 2D worlds of --map maze-33x33.map; leave out --dim")
+    assert not (tmp_path / "e").exists()
+
+
+class FakeModels:
+    """Stands in for primalctl.models.policy (records load_policy's arguments, checks the prediction channels)
+    and primalctl.models.checkpoint (every checkpoint observes ``spec``)."""
+
+    def __init__(self, fail=None, spec=None):
+        from primalctl.core.observation import ObservationSpec
+
         self.calls, self.fail = [], fail
+        self.spec = spec or ObservationSpec(dim=2, view_size=11, pred_steps=2)
+
+    def observation_of(self, path):
+        return self.spec
 
     def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic, temperature, view=None):
         from primalctl.core.shield import DistanceRanker
@@ -273,8 +338,11 @@ def install_fake(monkeypatch, fake):
 
     module = types.ModuleType("primalctl.models.policy")
     module.load_policy = fake.load_policy
+    checkpoint = types.ModuleType("primalctl.models.checkpoint")
+    checkpoint.observation_of = fake.observation_of
     monkeypatch.setitem(sys.modules, "primalctl.models", types.ModuleType("primalctl.models"))
     monkeypatch.setitem(sys.modules, "primalctl.models.policy", module)
+    monkeypatch.setitem(sys.modules, "primalctl.models.checkpoint", checkpoint)
 
 
 def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, monkeypatch):

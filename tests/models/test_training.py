@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 from primalctl.cli import app
 from primalctl.config import load_config, to_dict
 from primalctl.errors import ConfigError
-from primalctl.models.checkpoint import CheckpointError, network_from, read_checkpoint
+from primalctl.models.checkpoint import CheckpointError, network_from, observation_of, read_checkpoint
 from primalctl.models.config import TrainConfig
 from primalctl.models.policy import load_policy
 from primalctl.models.trainer import Budget, Trainer
@@ -449,6 +449,16 @@ def test_every_shipped_model_is_small_inference_only_and_matches_its_name():
         spec = net.spec
         assert path == shipped_model_path(spec.dim, spec.pred_steps, spec.heuristic, spec.view_size), path.name
         assert cfg.model.preset == "small"
+        assert observation_of(path) == spec  # what eval reads before it loads the network
+
+
+def test_a_checkpoint_without_an_observation_spec_is_a_clear_error(tmp_path):
+    import torch
+
+    path = tmp_path / "old.pt"
+    torch.save({"format": "primalctl.checkpoint", "model": {}}, path)
+    with pytest.raises(CheckpointError, match=f"{path} holds no observation spec"):
+        observation_of(path)
 
 
 def test_grid_distribution_draws_every_combination_and_trains(tmp_path):
