@@ -3,7 +3,8 @@
 ``Occupancy`` holds where every agent stands as a map over the padded grid and applies a joint move under one
 of three rules: simultaneous moves (``block_both``, the model's own; ``priority``), or PRIMAL's test protocol,
 one agent at a time in index order (``sequential``). A refused move leaves the agent in place and counts as a
-collision. The environment, the path validator and the expert's tests all go through this class.
+collision. The environment and the expert's tests go through this class; the path validator (core.paths) judges
+plans from positions alone, as an independent check of it.
 """
 
 from __future__ import annotations

@@ -81,12 +81,21 @@ def test_an_agent_at_home_in_the_mouth_of_a_pocket_comes_out_for_the_one_whose_g
     assert report.valid and report.reached, str(report)
 
 
-@pytest.mark.parametrize("dim, size, density, agents", [(2, 8, 0.2, 12), (2, 10, 0.3, 10), (3, 4, 0.1, 8)])
-def test_plans_are_valid_under_the_collision_model(dim, size, density, agents):
+# World 3 of the 10x10 set has no solution: agents 7 and 5 are shut in a corridor of three cells closed at both ends,
+# (9, 6) to (9, 8), and agent 7 must get past agent 5 to its goal at the far end. Every other world is solved.
+@pytest.mark.parametrize("dim, size, density, agents, unsolvable", [
+    (2, 8, 0.2, 12, ()), (2, 10, 0.3, 10, (3,)), (3, 4, 0.1, 8, ()),
+])
+def test_plans_are_valid_under_the_collision_model(dim, size, density, agents, unsolvable):
     for k in range(4):
         world = random_world(np.random.default_rng([dim, k]), dim, size, density, agents)
         env, found = search(world, max_nodes=3000)
-        # a shared cell, a swap, a rotation, a jump, a wall or a wrong start: invalid
+        assert found.solved is (k not in unsolvable), (k, found.nodes)
+        if not found.solved:  # the closed corridor above: agents 5 and 7 alone in a region of three cells
+            region = world.padded().components()
+            corridor = region == region[tuple(world.starts[7])]
+            assert corridor.sum() == 3 and corridor[tuple(world.starts[5])]
+        # a shared cell, a swap, a rotation, a jump, a wall, off the map, a wrong start or a goal not held: invalid
         report = validate_paths(world, env.grid.positions(found.cells), require_goals=found.solved)
         assert report.valid and report.reached == found.solved, str(report)
 
