@@ -80,7 +80,7 @@ def main() -> None:
                 env.reset(options={"world": world})
                 policy.reset(env)
                 t0 = time.perf_counter()
-                found = RuledSearch(env, ranker, policy.shield, cw.cell.max_steps, rule=rule).run(policy.max_nodes)
+                found = RuledSearch(env, ranker, policy.shield, cw.cell.max_steps, rule=rule).run(policy.budget)
                 seconds = time.perf_counter() - t0
                 soc = costs(env.grid.positions(found.cells), world.goals)[0] if found.solved else ""
                 rows.append({"cell": spec, "world": k, "rule": rule, "solved": int(found.solved),

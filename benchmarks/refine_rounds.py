@@ -69,7 +69,7 @@ def main() -> None:
             env.reset(options={"world": world})
             policy.reset(env)
             t0 = time.perf_counter()
-            found = lacam(env, policy.ranker, policy.shield, policy.max_nodes, cw.cell.max_steps)
+            found = lacam(env, policy.ranker, policy.shield, policy.budget, cw.cell.max_steps)
             search = time.perf_counter() - t0
             if not found.solved:
                 print(f"{label} world {k}: LaCAM found no plan, skipped")

@@ -79,8 +79,13 @@ def eval_cmd(
                                        "'none' (each agent's first choice, applied in index order: PRIMAL's test). "
                                        "\\[default: lacam; none for shortest-path]", INFERENCE)] = None,
     lacam_nodes: Annotated[int | None, _opt("With --shield lacam: configurations the search may generate per "
-                                            "episode (one network evaluation each). \\[default: 2000]",
-                                            INFERENCE)] = None,
+                                            "episode (one network evaluation each). \\[default: 2000; with "
+                                            "--time-limit alone: no bound]", INFERENCE)] = None,
+    time_limit: Annotated[float | None, _opt("With --shield lacam: seconds of wall time the search may take per "
+                                             "episode, beside --lacam-nodes (it stops at whichever comes first; "
+                                             "without a plan by then the episode is unsolved, as when the nodes run "
+                                             "out). --lacam-refine's rounds are not bounded by it. \\[default: no "
+                                             "clock]", INFERENCE)] = None,
     lacam_refine: Annotated[int | None, _opt("With --shield lacam: rounds of large neighbourhood search that shorten "
                                              "a plan found (each replans 8 agents around the others; 0: the first "
                                              "plan as found). \\[default: 1000]", INFERENCE)] = None,
@@ -153,7 +158,7 @@ def eval_cmd(
     check_dimension(cells, model)
     plan_outputs(out, save_paths, animate, workers)
     factory, built = policy_for(policy, cells, checkpoint, model.pred_step, device, sample, bf16, model.heuristic,
-                                temperature, shield, lacam_nodes, lacam_refine, model.view)
+                                temperature, shield, lacam_nodes, lacam_refine, model.view, time_limit)
     if note:
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None

@@ -21,6 +21,7 @@ start from there. The search places the environment at each configuration to obs
 
 from __future__ import annotations
 
+import time
 from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
@@ -33,6 +34,21 @@ from primalctl.core.shield import PibtShield, constrained_actions, distance_firs
 
 DEADLOCK_DEPTH = 3  # configurations up the path a deadlock is looked for in (LaGAT's default)
 STEPS_PER_NODE = 10  # search steps allowed per configuration of the budget (most steps generate none)
+LACAM_NODES = 2000  # configurations a search may generate unless its budget says otherwise (eval's --lacam-nodes)
+
+
+@dataclass(frozen=True)
+class SearchBudget:
+    """When a search without a plan stops: once it has generated ``nodes`` configurations (None: no bound; and at
+    most ``STEPS_PER_NODE`` times as many search steps) or ``seconds`` of wall time after it started (None: no
+    clock), whichever comes first."""
+
+    nodes: int | None = LACAM_NODES
+    seconds: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.nodes is None and self.seconds is None:
+            raise ValueError("a LaCAM search needs a node budget, a time limit or both")
 
 
 @dataclass(eq=False)
@@ -135,12 +151,16 @@ class _Search:
             ancestor = ancestor.parent
         return grew
 
-    def run(self, max_nodes: int) -> SearchResult:
+    def run(self, budget: SearchBudget) -> SearchResult:
+        deadline = None if budget.seconds is None else time.perf_counter() + budget.seconds
+        max_nodes = float("inf") if budget.nodes is None else budget.nodes
         start = self.env.occ.cells.copy()
         root = self.node(start, None)
         explored = {start.tobytes(): root}
         stack, best, generated, found, tried = [root], root, 1, None, 0
         while stack and generated < max_nodes and tried < STEPS_PER_NODE * max_nodes:
+            if deadline is not None and time.perf_counter() >= deadline:
+                break
             top = stack[-1]
             if (top.cells == self.goals).all():
                 found = top
@@ -171,14 +191,15 @@ class _Search:
         return SearchResult(np.stack(path[::-1]), found is not None, generated)
 
 
-def lacam(env: MAPFEnv, ranker: Any, shield: PibtShield, max_nodes: int, max_depth: int,
+def lacam(env: MAPFEnv, ranker: Any, shield: PibtShield, budget: SearchBudget | int, max_depth: int,
           deadlock: bool = False) -> SearchResult:
     """Search from where ``env``'s agents stand for a plan that brings every agent to its goal in at most
-    ``max_depth`` steps, generating at most ``max_nodes`` configurations (each ranked by ``ranker``) in at most
-    ``STEPS_PER_NODE`` times as many search steps (each tries one successor with the shield); ``shield`` (already
-    reset on the episode) gives PIBT's starting priorities. Without a solution, returns the path to the
+    ``max_depth`` steps, within ``budget`` (a ``SearchBudget``, or an int: that many configurations, no clock):
+    each configuration is ranked by ``ranker``, each search step tries one successor with the shield; ``shield``
+    (already reset on the episode) gives PIBT's starting priorities. Without a solution, returns the path to the
     configuration with the most agents on their goals. ``env`` stands at the start again afterwards."""
-    return _Search(env, ranker, shield, max_depth, deadlock).run(max_nodes)
+    budget = budget if isinstance(budget, SearchBudget) else SearchBudget(budget)
+    return _Search(env, ranker, shield, max_depth, deadlock).run(budget)
 
 
 REFINE_GROUP = 8  # agents replanned together in one round (Li et al. 2021's default neighbourhood size)

@@ -26,6 +26,7 @@ import numpy as np
 from primalctl.core.baselines import ShortestPathPolicy
 from primalctl.core.env import MAPFEnv
 from primalctl.core.grid import action_deltas
+from primalctl.core.lacam import SearchBudget
 from primalctl.core.observation import ObservationSpec
 from primalctl.core.shield import DistanceRanker
 from primalctl.core.world import World
@@ -129,6 +130,11 @@ class PolicyFactory:
         from primalctl.evaluation.journal import file_digest
 
         kwargs = dict(self.kwargs)
+        budget = kwargs.pop("budget", None)
+        if budget is not None:  # eval's options, the time limit only when given: older journals keep their key
+            kwargs["lacam_nodes"] = budget.nodes
+            if budget.seconds is not None:
+                kwargs["time_limit"] = budget.seconds
         if self.fn is model_policy:
             path = kwargs.get("checkpoint")
             if path is None:
@@ -142,9 +148,9 @@ def shortest_path_policy() -> BatchPolicy:
     return ShortestPathBaseline()
 
 
-def pibt_policy(shield: str = "lacam", lacam_nodes: int = 2000, lacam_refine: int = 0) -> BatchPolicy:
+def pibt_policy(shield: str = "lacam", budget: SearchBudget = SearchBudget(), lacam_refine: int = 0) -> BatchPolicy:
     """PIBT: shortest-path preferences under the collision shield, no network (LaCAM with them: 'lacam')."""
-    return shielded(DistanceRanker(), shield, lacam_nodes, "PIBT (shortest-path preferences)", lacam_refine)
+    return shielded(DistanceRanker(), shield, budget, "PIBT (shortest-path preferences)", lacam_refine)
 
 
 def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
@@ -192,10 +198,11 @@ def checkpoint_observation(checkpoint: str | Path) -> ObservationSpec:
 
 def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool,
                  bf16: bool = False, heuristic: bool = False, temperature: float = 1.0, shield: str = "lacam",
-                 lacam_nodes: int = 0, lacam_refine: int = 0, view: int | None = None) -> BatchPolicy:
+                 budget: SearchBudget = SearchBudget(), lacam_refine: int = 0, view: int | None = None) -> BatchPolicy:
     """The trained model (``primalctl.models.policy.load_policy``; checkpoint None: the shipped one, ``heuristic``:
     the one with heuristic channels) under ``shield``: 'pibt' or 'lacam' (its preferences, distance first:
-    ``DistanceGuided``), or 'none' (its own first choice; refused moves stay, PRIMAL's protocol)."""
+    ``DistanceGuided``; the search within ``budget``), or 'none' (its own first choice; refused moves stay, PRIMAL's
+    protocol)."""
     path = _existing(checkpoint) if checkpoint is not None else None
     load_policy = _models("policy").load_policy
     with _reading(path):
@@ -203,7 +210,7 @@ def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, 
                             heuristic=heuristic, temperature=temperature, view=view)
     if shield == "none":
         return model
-    return shielded(DistanceGuided(model), shield, lacam_nodes, model.name, lacam_refine)
+    return shielded(DistanceGuided(model), shield, budget, model.name, lacam_refine)
 
 
 POLICIES = {"model": model_policy, "pibt": pibt_policy, "shortest-path": shortest_path_policy}
@@ -211,9 +218,9 @@ POLICIES = {"model": model_policy, "pibt": pibt_policy, "shortest-path": shortes
 
 def policy_factory(kind: str, **kwargs: Any) -> PolicyFactory:
     """The factory of ``--policy KIND`` (``model`` takes checkpoint, dim, pred_step, device, sample, bf16,
-    heuristic, temperature, shield, lacam_nodes, lacam_refine; ``pibt`` shield, lacam_nodes and lacam_refine;
-    ``shortest-path`` nothing)."""
+    heuristic, temperature, shield, budget (a ``core.lacam.SearchBudget``), lacam_refine, view; ``pibt`` shield,
+    budget and lacam_refine; ``shortest-path`` nothing)."""
     if kind not in POLICIES:
         raise EvaluationError(f"policy {kind!r} is not one of {', '.join(POLICIES)}")
-    keys = {"model": None, "pibt": ("shield", "lacam_nodes", "lacam_refine"), "shortest-path": ()}[kind]
+    keys = {"model": None, "pibt": ("shield", "budget", "lacam_refine"), "shortest-path": ()}[kind]
     return PolicyFactory(POLICIES[kind], kwargs if keys is None else {k: kwargs[k] for k in keys if k in kwargs})

@@ -13,7 +13,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from primalctl.core.env import MAPFEnv
-from primalctl.core.lacam import lacam, refine
+from primalctl.core.lacam import SearchBudget, lacam, refine
 from primalctl.core.shield import PibtShield, distance_first, episode_seed
 
 
@@ -56,17 +56,17 @@ class Shielded:
 
 class Searched:
     """A ranking policy planning with LaCAM (``core.lacam``): at its first step of an episode it searches for a plan
-    that brings the whole team home within the step limit (at most ``max_nodes`` configurations, each ranked by the
-    policy), refines a plan found with ``refine`` rounds of large neighbourhood search
-    (``core.lacam.refine``), then follows it (without a solution, its best partial plan, then it stays). The search's
-    and the refinement's time count in the first step's time."""
+    that brings the whole team home within the step limit and ``budget`` (configurations, each ranked by the policy,
+    and seconds), refines a plan found with ``refine`` rounds of large neighbourhood search (``core.lacam.refine``,
+    not bounded by the budget's seconds), then follows it (without a solution, its best partial plan, then it
+    stays). The search's and the refinement's time count in the first step's time."""
 
     replace_invalid = False
 
-    def __init__(self, ranker: RankingPolicy, max_nodes: int, refine: int = 0, seed: int = 0,
+    def __init__(self, ranker: RankingPolicy, budget: SearchBudget, refine: int = 0, seed: int = 0,
                  name: str | None = None) -> None:
         self.ranker = ranker
-        self.max_nodes = max_nodes
+        self.budget = budget
         self.refine = refine
         self.seed = seed
         self.shield = PibtShield(seed)
@@ -84,7 +84,7 @@ class Searched:
     def act(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
         if self.plan is None:
             horizon = env.config.max_steps - env.steps
-            found = lacam(env, self.ranker, self.shield, self.max_nodes, horizon)
+            found = lacam(env, self.ranker, self.shield, self.budget, horizon)
             found = refine(env, found, self.refine, episode_seed(self.seed + 2, env), horizon)
             self.plan, self.nodes, self._start = found.cells, found.nodes, env.steps
         t = env.steps - self._start
@@ -112,13 +112,14 @@ class DistanceGuided:
         return distance_first(env, self.ranker.preferences(env, obs, info))
 
 
-def shielded(ranker: RankingPolicy, shield: str, lacam_nodes: int, name: str | None = None,
+def shielded(ranker: RankingPolicy, shield: str, budget: SearchBudget, name: str | None = None,
              lacam_refine: int = 0) -> Shielded | Searched:
-    """``ranker`` under ``shield``: 'pibt' (one step at a time) or 'lacam' (a search over whole plans, refined with
-    ``lacam_refine`` rounds of large neighbourhood search)."""
+    """``ranker`` under ``shield``: 'pibt' (one step at a time) or 'lacam' (a search over whole plans within
+    ``budget``, refined with ``lacam_refine`` rounds of large neighbourhood search); a time limit shows in the name."""
     if shield == "lacam":
-        suffix = f", LaCAM + LNS {lacam_refine}" if lacam_refine else ", LaCAM"
-        return Searched(ranker, lacam_nodes, lacam_refine, name=name and f"{name}{suffix}")
+        clock = f" {budget.seconds:g} s" if budget.seconds is not None else ""
+        suffix = f", LaCAM{clock} + LNS {lacam_refine}" if lacam_refine else f", LaCAM{clock}"
+        return Searched(ranker, budget, lacam_refine, name=name and f"{name}{suffix}")
     return Shielded(ranker, name=name and f"{name}, PIBT shield")
 
 
