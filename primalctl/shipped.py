@@ -19,6 +19,12 @@ def shipped_model_path(dim: int, pred_step: int, heuristic: bool = False, view: 
     return SHIPPED_DIR / f"primal-{dim}d-pred{pred_step}{'-heuristic' if heuristic else ''}{suffix}.pt"
 
 
+# the shipped model eval runs under PRIMAL's own test (--shield none) when no model option is given, per
+# dimension: (pred_step, heuristic) of the best decentralised model on validation worlds (docs/results.md,
+# "PRIMAL's own test"); a dimension not listed uses the shielded default's model
+UNSHIELDED_DEFAULTS = {2: (2, True)}
+
+
 RECIPES_DIR = Path(__file__).resolve().parent / "models" / "recipes"
 
 

@@ -66,7 +66,7 @@ def eval_cmd(
     dim: Annotated[int | None, _opt("World dimension: 2 or 3. \\[default: the checkpoint's, else 2; --data and "
                                     "--map worlds have their own]", WORLDS)] = None,
     pred_step: Annotated[int | None, _opt("PRIMALc prediction steps of the model (0: PRIMAL). \\[default: the "
-                                          "checkpoint's, else 0]", POLICY)] = None,
+                                          "checkpoint's, else 0; 2 in 2D with --shield none]", POLICY)] = None,
     heuristic: Annotated[bool | None, _opt("The shipped model trained with heuristic channels (not in PRIMAL), or "
                                            "with --no-heuristic the one with PRIMAL's own observation. \\[default: "
                                            "the checkpoint's, else heuristic in 2D, PRIMAL's observation in 3D]",
@@ -133,8 +133,10 @@ def eval_cmd(
     The defaults are the recommended inference: the shipped 2D model with heuristic channels (3D: the shipped
     3D PRIMAL with PRIMAL's observation; --heuristic: the one with heuristic channels), its preferences sampled,
     under the LaCAM shield (docs/evaluation.md; figures in docs/results.md).
-    `--shield none` is PRIMAL's own test protocol (greedy actions, applied one agent at a time in index order);
-    `--policy pibt` the same shield without a network.
+    `--shield none` is PRIMAL's own test protocol (greedy actions, applied one agent at a time in index order),
+    run in 2D by the shipped PRIMALc with heuristic channels (pred_step 2, goal distance capped at 1.5 view sides),
+    the best decentralised model on validation worlds, unless --pred-step, --heuristic, --view or --checkpoint
+    chooses another; `--policy pibt` is the shield without a network.
 
     Writes a table, DIR/results.json (a list of cells), results.csv, episodes.csv and plots (success.png,
     episode_length.png); PRIMAL's published success appears beside the cells it covers. Each finished cell is
@@ -156,6 +158,7 @@ def eval_cmd(
     cells, note = build_cells(WorldRequest(model.dim, size, density, agents, episodes, seed, max_steps, data,
                                            map_file, scen, suite, suite_max_size, suite_max_agents))
     check_dimension(cells, model)
+    model = model.for_protocol(cells, unshielded)  # PRIMAL's test: the shipped model chosen for it
     plan_outputs(out, save_paths, animate, workers)
     factory, built = policy_for(policy, cells, checkpoint, model.pred_step, device, sample, bf16, model.heuristic,
                                 temperature, shield, lacam_nodes, lacam_refine, model.view, time_limit)

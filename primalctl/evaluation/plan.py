@@ -4,7 +4,7 @@ its checkpoint and its worlds, the policy loads."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from primalctl.core.lacam import LACAM_NODES, SearchBudget
@@ -30,13 +30,27 @@ def plan_outputs(out: Path, save_paths: Path | None, animate: int, workers: int)
 @dataclass(frozen=True)
 class ModelChoice:
     """eval's --dim, --pred-step, --heuristic and --view once a --checkpoint has filled in those left out (None:
-    the option's own default). ``dim_from`` names what set ``dim``: the checkpoint, '--dim', or None."""
+    the option's own default). ``dim_from`` names what set ``dim``: the checkpoint, '--dim', or None.
+    ``shipped_default``: the model is the shipped one and no option chose which (``for_protocol`` may pick it)."""
 
     dim: int | None
     pred_step: int
     heuristic: bool | None
     view: int | None
     dim_from: str | None
+    shipped_default: bool = False
+
+    def for_protocol(self, cells: list[CellWorlds], unshielded: bool) -> ModelChoice:
+        """Under PRIMAL's own test (``unshielded``), the shipped model chosen for it in the worlds' dimension
+        (``shipped.UNSHIELDED_DEFAULTS``) in place of the shielded default's, where no option chose one."""
+        from primalctl.shipped import UNSHIELDED_DEFAULTS
+
+        dims = {cw.cell.dim for cw in cells}
+        dim = self.dim if self.dim is not None else (next(iter(dims)) if len(dims) == 1 else None)
+        if not (self.shipped_default and unshielded and dim in UNSHIELDED_DEFAULTS):
+            return self
+        pred_step, heuristic = UNSHIELDED_DEFAULTS[dim]
+        return replace(self, pred_step=pred_step, heuristic=heuristic, shipped_default=False)
 
 
 def model_choice(kind: str, checkpoint: Path | None, dim: int | None, pred_step: int | None,
@@ -45,8 +59,9 @@ def model_choice(kind: str, checkpoint: Path | None, dim: int | None, pred_step:
     it is a one-line error. Without a checkpoint (or for another policy, which refuses one), the options as
     given. ``view`` only picks a shipped model, so with a checkpoint it is checked and dropped."""
     if kind != "model" or checkpoint is None:
+        chosen = pred_step is not None or heuristic is not None or view is not None
         return ModelChoice(dim, 0 if pred_step is None else pred_step, heuristic, view,
-                           None if dim is None else "--dim")
+                           None if dim is None else "--dim", kind == "model" and not chosen)
     spec = checkpoint_observation(checkpoint)
     given = {"--dim": (dim, spec.dim, f"for {spec.dim}D"),
              "--pred-step": (pred_step, spec.pred_steps, f"with pred_step {spec.pred_steps}"),

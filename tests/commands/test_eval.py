@@ -447,3 +447,24 @@ def test_refinement_keeps_every_episode_s_success_and_never_raises_its_cost(tmp_
              if a["success"] == "True"]
     assert pairs and all(after <= before for before, after in pairs)
     assert any(after < before for before, after in pairs)
+
+
+@pytest.mark.parametrize("args, fragment", [
+    ([], "PRIMALc + heuristic channels (primal-2d-pred2-heuristic.pt"),  # PRIMAL's test: the model chosen for it
+    (["--pred-step", "0"], "(primal-2d-pred0-heuristic.pt"),  # an option chooses the model: the one it names
+    (["--no-heuristic"], "(primal-2d-pred0.pt"),
+    (["--dim", "3", "--max-steps", "8"], "(primal-3d-pred0.pt"),  # no unshielded choice in 3D: the default's
+])
+def test_primals_own_test_runs_the_shipped_model_chosen_for_it_unless_an_option_chooses(tmp_path, args, fragment):
+    res = runner.invoke(app, ["eval", "--size", "5", "--agents", "2", "--episodes", "1", "--shield", "none",
+                              *args, "--out", str(tmp_path / "e")])
+    ok(res)
+    policy = json.loads((tmp_path / "e" / "results.json").read_text())[0]["policy"]
+    assert fragment in policy, policy
+
+
+def test_the_shielded_default_keeps_its_own_model(tmp_path):
+    ok(runner.invoke(app, ["eval", "--size", "5", "--agents", "2", "--episodes", "1", "--lacam-refine", "0",
+                           "--out", str(tmp_path / "e")]))
+    policy = json.loads((tmp_path / "e" / "results.json").read_text())[0]["policy"]
+    assert "(primal-2d-pred0-heuristic.pt" in policy, policy
