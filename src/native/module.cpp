@@ -11,6 +11,7 @@
 
 #include "collision.hpp"
 #include "graph.hpp"
+#include "lacam.hpp"
 #include "observe.hpp"
 #include "refine.hpp"
 #include "shield.hpp"
@@ -275,6 +276,51 @@ nb::tuple refine_plan_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int6
     return nb::make_tuple(arr, s.rounds, s.improved, s.failed, s.cost_before, s.cost_after);
 }
 
+// LaCAM with shortest-path preferences (lacam.hpp). rng: the ranker's PCG64 as four words (state high, low,
+// increment high, low), its state advanced in place as the draws of the search advance it.
+nb::tuple lacam_search_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> start, Arr<const int64_t> goals,
+                          Arr<const int32_t> dist, Arr<const double> priority, Arr<const double> base,
+                          Arr<uint64_t> rng, int64_t max_nodes, int64_t steps_per_node, double seconds,
+                          int64_t max_depth) {
+    Grid g = make_grid(blocked, pad);
+    const int64_t n = static_cast<int64_t>(start.size());
+    require_size(goals, n, "goals");
+    require_size(dist, n * g.volume, "distance maps");
+    require_size(priority, n, "priorities");
+    require_size(base, n, "base priorities");
+    require_size(rng, 4, "generator state");
+    require_cells(g, start.data(), n, "start");
+    require_cells(g, goals.data(), n, "goals");
+    if (max_nodes < -1 || steps_per_node < 1) throw std::invalid_argument("max_nodes must be >= -1, steps_per_node >= 1");
+    LacamProblem p;
+    p.grid = &g;
+    p.n = n;
+    p.start = start.data();
+    p.goals = goals.data();
+    p.dist = dist.data();
+    p.priority = priority.data();
+    p.base = base.data();
+    p.max_nodes = max_nodes;
+    p.steps_per_node = steps_per_node;
+    p.seconds = seconds;
+    p.max_depth = max_depth;
+    Pcg64 gen;
+    gen.state = Pcg64::join(rng.data()[0], rng.data()[1]);
+    gen.inc = Pcg64::join(rng.data()[2], rng.data()[3]);
+    LacamResult r;
+    {
+        nb::gil_scoped_release release;
+        r = lacam_search(p, gen);
+    }
+    rng.data()[0] = static_cast<uint64_t>(gen.state >> 64);
+    rng.data()[1] = static_cast<uint64_t>(gen.state);
+    auto* data = new std::vector<int64_t>(std::move(r.plan));
+    nb::capsule owner(data, [](void* q) noexcept { delete static_cast<std::vector<int64_t>*>(q); });
+    size_t shape[2] = {static_cast<size_t>(r.steps + 1), static_cast<size_t>(n)};
+    nb::ndarray<nb::numpy, int64_t, nb::ndim<2>> arr(data->data(), 2, shape, owner);
+    return nb::make_tuple(arr, r.solved, r.nodes);
+}
+
 }  // namespace
 
 NB_MODULE(_native, m) {
@@ -298,6 +344,10 @@ NB_MODULE(_native, m) {
     m.def("refine_plan", &refine_plan_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("plan"), nb::arg("goals"),
           nb::arg("dist"), nb::arg("horizon"), nb::arg("rounds"), nb::arg("group"), nb::arg("seed"),
           "Lower a solved plan's sum of costs by large neighbourhood search (space-time A* around the others).");
+    m.def("lacam_search", &lacam_search_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("start"), nb::arg("goals"),
+          nb::arg("dist"), nb::arg("priority"), nb::arg("base"), nb::arg("rng"), nb::arg("max_nodes"),
+          nb::arg("steps_per_node"), nb::arg("seconds"), nb::arg("max_depth"),
+          "LaCAM over the PIBT shield with shortest-path preferences, ties drawn from a PCG64 state.");
     m.def("heuristic_views", &heuristic_views_py, "Fill the heuristic channels (moves on a shortest path to the goal).");
 #ifdef PRIMALCTL_WITH_EXPERT
     bind_expert(m);

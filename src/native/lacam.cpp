@@ -1,0 +1,226 @@
+#include "lacam.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+
+#include "shield.hpp"
+
+namespace primalctl {
+namespace {
+
+// core.shield.distance_preferences: each agent's actions by the distance from their cell to its goal (inf for
+// walls and cut-off cells) plus half a uniform draw, nearest first. The draws come agent by agent, action by
+// action, as numpy fills an (n, actions) array; equal keys (walls) keep their action order.
+class DistanceRanker {
+public:
+    DistanceRanker(const Grid& g, int64_t n, const int32_t* dist, Pcg64& rng) : g_(g), n_(n), dist_(dist), rng_(rng) {}
+
+    void rank(const int64_t* cells, int8_t* prefs) {
+        const int64_t m = g_.n_actions();
+        double key[8];
+        int8_t idx[8];
+        for (int64_t i = 0; i < n_; ++i) {
+            for (int64_t a = 0; a < m; ++a) {
+                const int32_t d = dist_[i * g_.volume + cells[i] + g_.action_offset(a)];
+                const double far = d < 0 ? std::numeric_limits<double>::infinity() : static_cast<double>(d);
+                key[a] = far + 0.5 * rng_.next_double();
+                idx[a] = static_cast<int8_t>(a);
+            }
+            for (int64_t a = 1; a < m; ++a)  // insertion sort: stable
+                for (int64_t b = a; b > 0 && key[idx[b - 1]] > key[idx[b]]; --b) std::swap(idx[b - 1], idx[b]);
+            std::copy(idx, idx + m, prefs + i * m);
+        }
+    }
+
+private:
+    const Grid& g_;
+    int64_t n_;
+    const int32_t* dist_;
+    Pcg64& rng_;
+};
+
+struct Node {
+    int64_t parent = -1;
+    int64_t depth = 0;           // steps from the start along the parent links
+    int64_t home = 0;            // agents on their goals
+    int64_t same_hash = -1;      // the next configuration with the same hash
+    std::vector<int64_t> cells;  // n
+    std::vector<double> priority;
+    std::vector<int64_t> order;  // agents by descending priority, ties by index
+    std::vector<int8_t> prefs;   // n x actions
+    std::vector<int64_t> tree;   // constraints, those from `next` on not tried yet
+    size_t next = 0;
+};
+
+// One constraint of a tree: its parent's, and agent `agent` (the depth-th in priority order) to `cell`.
+struct Constraint {
+    int64_t parent;
+    int64_t depth;
+    int64_t agent;
+    int64_t cell;
+};
+
+class Search {
+public:
+    Search(const LacamProblem& p, Pcg64& rng)
+        : p_(p), g_(*p.grid), n_(p.n), m_(g_.n_actions()), ranker_(g_, p.n, p.dist, rng),
+          swap_{p.dist, p.goals}, occ_(static_cast<size_t>(g_.volume), 0), reserved_(occ_.size(), 0),
+          fixed_(static_cast<size_t>(n_), -1), prefs_(static_cast<size_t>(n_ * m_)), actions_(fixed_.size()),
+          placed_(p.start, p.start + n_) {
+        constraints_.push_back({-1, 0, -1, -1});  // the root of every tree: no constraint
+        for (int64_t i = 0; i < n_; ++i) occ_[placed_[i]] = static_cast<int32_t>(i + 1);
+    }
+
+    LacamResult run() {
+        using Clock = std::chrono::steady_clock;
+        const bool timed = p_.seconds >= 0.0;
+        const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                  std::chrono::duration<double>(timed ? p_.seconds : 0.0));
+        const bool bounded = p_.max_nodes >= 0;
+        std::vector<int64_t> cells(static_cast<size_t>(n_));
+        const int64_t root = make_node(p_.start, -1);
+        remember(root);
+        std::vector<int64_t> stack{root};
+        int64_t best = root, generated = 1, found = -1, tried = 0;
+        while (!stack.empty() && (!bounded || (generated < p_.max_nodes && tried < p_.steps_per_node * p_.max_nodes))) {
+            if (timed && Clock::now() >= deadline) break;
+            const int64_t id = stack.back();
+            Node& top = nodes_[id];
+            if (top.home == n_) {
+                found = id;
+                break;
+            }
+            if (top.next == top.tree.size() || top.depth >= p_.max_depth) {
+                stack.pop_back();
+                continue;
+            }
+            const bool valid = successor(top, cells.data());
+            ++tried;
+            if (!valid) continue;
+            const int64_t known = lookup(cells.data());
+            if (known >= 0) {  // seen before: search on from there (LaCAM*'s re-insertion)
+                stack.push_back(known);
+                continue;
+            }
+            const int64_t child = make_node(cells.data(), id);
+            remember(child);
+            ++generated;
+            stack.push_back(child);
+            if (nodes_[child].home > nodes_[best].home) best = child;
+        }
+        return result(found >= 0 ? found : best, found >= 0, generated);
+    }
+
+private:
+    int64_t make_node(const int64_t* cells, int64_t parent) {
+        nodes_.emplace_back();
+        Node& v = nodes_.back();
+        v.parent = parent;
+        v.depth = parent < 0 ? 0 : nodes_[parent].depth + 1;
+        v.cells.assign(cells, cells + n_);
+        v.prefs.resize(static_cast<size_t>(n_ * m_));
+        ranker_.rank(cells, v.prefs.data());
+        const double* before = parent < 0 ? p_.priority : nodes_[parent].priority.data();
+        v.priority.resize(static_cast<size_t>(n_));
+        for (int64_t i = 0; i < n_; ++i) {
+            const bool home = cells[i] == p_.goals[i];
+            v.priority[i] = home ? p_.base[i] : before[i] + 1.0;
+            v.home += home;
+        }
+        v.order.resize(static_cast<size_t>(n_));
+        std::iota(v.order.begin(), v.order.end(), 0);
+        std::stable_sort(v.order.begin(), v.order.end(),
+                         [&v](int64_t a, int64_t b) { return v.priority[a] > v.priority[b]; });
+        v.tree.push_back(0);
+        return static_cast<int64_t>(nodes_.size()) - 1;
+    }
+
+    // The configuration PIBT reaches from `top` under its next constraint into `out` (false: that constraint admits
+    // none); grows `top`'s constraint tree by one level below it first.
+    bool successor(Node& top, int64_t* out) {
+        const int64_t c = top.tree[top.next++];
+        const int64_t depth = constraints_[c].depth;
+        if (depth < n_) {  // the next agent in priority order, to each cell it would take, in its order
+            const int64_t agent = top.order[depth];
+            for (int64_t k = 0; k < m_; ++k) {
+                const int64_t cell = top.cells[agent] + g_.action_offset(top.prefs[agent * m_ + k]);
+                if (g_.blocked[cell]) continue;
+                constraints_.push_back({c, depth + 1, agent, cell});
+                top.tree.push_back(static_cast<int64_t>(constraints_.size()) - 1);
+            }
+        }
+        for (int64_t k = c; constraints_[k].depth > 0; k = constraints_[k].parent)
+            fixed_[constraints_[k].agent] = constraints_[k].cell;
+        place(top.cells);
+        std::copy(top.prefs.begin(), top.prefs.end(), prefs_.begin());
+        const ShieldStats s = pibt_shield(g_, n_, top.cells.data(), occ_.data(), prefs_.data(), m_, top.order.data(),
+                                          reserved_.data(), actions_.data(), fixed_.data(), &swap_);
+        for (int64_t k = c; constraints_[k].depth > 0; k = constraints_[k].parent) fixed_[constraints_[k].agent] = -1;
+        if (!s.valid) return false;
+        for (int64_t i = 0; i < n_; ++i) out[i] = top.cells[i] + g_.action_offset(actions_[i]);
+        return true;
+    }
+
+    // The occupancy map (agent + 1 on each agent's cell) moved to `cells`.
+    void place(const std::vector<int64_t>& cells) {
+        for (int64_t i = 0; i < n_; ++i) occ_[placed_[i]] = 0;
+        for (int64_t i = 0; i < n_; ++i) occ_[cells[i]] = static_cast<int32_t>(i + 1);
+        placed_ = cells;
+    }
+
+    uint64_t hash(const int64_t* cells) const {
+        uint64_t h = 1469598103934665603ULL;
+        for (int64_t i = 0; i < n_; ++i) h = (h ^ static_cast<uint64_t>(cells[i])) * 1099511628211ULL;
+        return h ^ (h >> 29);
+    }
+
+    int64_t lookup(const int64_t* cells) const {
+        const auto it = index_.find(hash(cells));
+        for (int64_t id = it == index_.end() ? -1 : it->second; id >= 0; id = nodes_[id].same_hash)
+            if (std::memcmp(nodes_[id].cells.data(), cells, static_cast<size_t>(n_) * sizeof(int64_t)) == 0) return id;
+        return -1;
+    }
+
+    void remember(int64_t id) {
+        auto [it, fresh] = index_.try_emplace(hash(nodes_[id].cells.data()), id);
+        if (!fresh) {
+            nodes_[id].same_hash = it->second;
+            it->second = id;
+        }
+    }
+
+    LacamResult result(int64_t end, bool solved, int64_t generated) const {
+        std::vector<int64_t> path;
+        for (int64_t id = end; id >= 0; id = nodes_[id].parent) path.push_back(id);
+        LacamResult r;
+        r.solved = solved;
+        r.nodes = generated;
+        r.steps = static_cast<int64_t>(path.size()) - 1;
+        r.plan.reserve(path.size() * static_cast<size_t>(n_));
+        for (auto it = path.rbegin(); it != path.rend(); ++it)
+            r.plan.insert(r.plan.end(), nodes_[*it].cells.begin(), nodes_[*it].cells.end());
+        return r;
+    }
+
+    const LacamProblem& p_;
+    const Grid& g_;
+    int64_t n_, m_;
+    DistanceRanker ranker_;
+    SwapTables swap_;
+    std::deque<Node> nodes_;  // a deque: references stay valid as it grows
+    std::vector<Constraint> constraints_;
+    std::unordered_map<uint64_t, int64_t> index_;  // configuration hash -> the last node with it
+    std::vector<int32_t> occ_, reserved_;
+    std::vector<int64_t> fixed_, prefs_, actions_, placed_;
+};
+
+}  // namespace
+
+LacamResult lacam_search(const LacamProblem& p, Pcg64& rng) { return Search(p, rng).run(); }
+
+}  // namespace primalctl
