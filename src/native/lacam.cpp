@@ -25,6 +25,9 @@ public:
         double key[8];
         int8_t idx[8];
         for (int64_t i = 0; i < n_; ++i) {
+            if (i + kAhead < n_)  // the distance maps are large: ask early for the cells an agent further on needs
+                for (int64_t a = 0; a < m; ++a)
+                    __builtin_prefetch(dist_ + (i + kAhead) * g_.volume + cells[i + kAhead] + g_.action_offset(a));
             for (int64_t a = 0; a < m; ++a) {
                 const int32_t d = dist_[i * g_.volume + cells[i] + g_.action_offset(a)];
                 const double far = d < 0 ? std::numeric_limits<double>::infinity() : static_cast<double>(d);
@@ -38,6 +41,7 @@ public:
     }
 
 private:
+    static constexpr int64_t kAhead = 8;  // agents between a prefetch and its use
     const Grid& g_;
     int64_t n_;
     const int32_t* dist_;
@@ -63,6 +67,14 @@ struct Constraint {
     int64_t depth;
     int64_t agent;
     int64_t cell;
+};
+
+// Agent a before agent b: a higher priority, or the same and a lower index.
+struct Before {
+    const double* priority;
+    bool operator()(int64_t a, int64_t b) const {
+        return priority[a] > priority[b] || (priority[a] == priority[b] && a < b);
+    }
 };
 
 class Search {
@@ -132,12 +144,44 @@ private:
             v.priority[i] = home ? p_.base[i] : before[i] + 1.0;
             v.home += home;
         }
-        v.order.resize(static_cast<size_t>(n_));
-        std::iota(v.order.begin(), v.order.end(), 0);
-        std::stable_sort(v.order.begin(), v.order.end(),
-                         [&v](int64_t a, int64_t b) { return v.priority[a] > v.priority[b]; });
+        v.order = parent < 0 ? first_order(v.priority) : next_order(nodes_[parent], v);
         v.tree.push_back(0);
         return static_cast<int64_t>(nodes_.size()) - 1;
+    }
+
+    // numpy's stable argsort of -priority: agents by descending priority, ties by index. That is a total order, so
+    // any way of sorting gives it; from a parent's order, the agents still off their goals (each 1 up) keep theirs
+    // and so do those that stay home (back to their bases), leaving only the agents just home to sort afresh.
+    std::vector<int64_t> first_order(const std::vector<double>& priority) const {
+        std::vector<int64_t> order(static_cast<size_t>(n_));
+        std::iota(order.begin(), order.end(), 0);
+        std::sort(order.begin(), order.end(), Before{priority.data()});
+        return order;
+    }
+
+    std::vector<int64_t> next_order(const Node& parent, const Node& v) {
+        const Before earlier{v.priority.data()};
+        away_.clear();
+        stayed_.clear();
+        arrived_.clear();
+        for (const int64_t i : parent.order) {
+            if (v.cells[i] != p_.goals[i]) away_.push_back(i);
+            else (parent.cells[i] == p_.goals[i] ? stayed_ : arrived_).push_back(i);
+        }
+        insertion_sort(away_, earlier);  // sorted already, but for priorities that one addition of 1 made equal
+        insertion_sort(stayed_, earlier);
+        std::sort(arrived_.begin(), arrived_.end(), earlier);
+        home_.resize(stayed_.size() + arrived_.size());
+        std::merge(stayed_.begin(), stayed_.end(), arrived_.begin(), arrived_.end(), home_.begin(), earlier);
+        std::vector<int64_t> order(static_cast<size_t>(n_));
+        std::merge(away_.begin(), away_.end(), home_.begin(), home_.end(), order.begin(), earlier);
+        return order;
+    }
+
+    // Insertion sort: linear on a sorted list.
+    static void insertion_sort(std::vector<int64_t>& list, Before less) {
+        for (size_t k = 1; k < list.size(); ++k)
+            for (size_t j = k; j > 0 && less(list[j], list[j - 1]); --j) std::swap(list[j], list[j - 1]);
     }
 
     // The configuration PIBT reaches from `top` under its next constraint into `out` (false: that constraint admits
@@ -217,6 +261,7 @@ private:
     std::unordered_map<uint64_t, int64_t> index_;  // configuration hash -> the last node with it
     std::vector<int32_t> occ_, reserved_;
     std::vector<int64_t> fixed_, prefs_, actions_, placed_;
+    std::vector<int64_t> away_, stayed_, arrived_, home_;  // next_order's lists
 };
 
 }  // namespace
