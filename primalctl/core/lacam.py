@@ -14,6 +14,11 @@ MAPF-LNS, Li et al., IJCAI 2021, as Okumura's "Engineering LaCAM*", AAMAS 2024, 
 groups of agents replanned by space-time A* around the others, kept only when cheaper). Veerapaneni et al.
 (ICAPS 2024) plan with a learned policy in LaCAM in the same way ("full-horizon" planning).
 
+With shortest-path preferences (``core.shield.DistanceRanker``, ``eval --policy pibt``) and no deadlock detection
+the whole search runs in the native core (``src/native/lacam.cpp``), which draws the ranker's tie-breaks from its
+generator's state as the Python loop does and so returns the same plans; ``_Search`` stays the reference, and
+searches with any other ranker (a network's) run in it.
+
 A ranking policy takes part through ``preferences(env, obs, info)`` and, when it has memory (a recurrent network),
 ``memory()`` / ``recall(memory)``: each node keeps the memory its policy had after seeing it, and its successors
 start from there. The search places the environment at each configuration to observe it and leaves it at the start.
@@ -30,7 +35,7 @@ import numpy as np
 
 from primalctl import _native
 from primalctl.core.env import MAPFEnv
-from primalctl.core.shield import PibtShield, constrained_actions, distance_first, next_priority
+from primalctl.core.shield import DistanceRanker, PibtShield, constrained_actions, distance_first, next_priority
 
 DEADLOCK_DEPTH = 3  # configurations up the path a deadlock is looked for in (LaGAT's default)
 STEPS_PER_NODE = 10  # search steps allowed per configuration of the budget (most steps generate none)
@@ -199,7 +204,40 @@ def lacam(env: MAPFEnv, ranker: Any, shield: PibtShield, budget: SearchBudget | 
     (already reset on the episode) gives PIBT's starting priorities. Without a solution, returns the path to the
     configuration with the most agents on their goals. ``env`` stands at the start again afterwards."""
     budget = budget if isinstance(budget, SearchBudget) else SearchBudget(budget)
+    if native_ranked(ranker) and not deadlock:
+        return _native_lacam(env, ranker, shield, budget, max_depth)
     return _Search(env, ranker, shield, max_depth, deadlock).run(budget)
+
+
+def native_ranked(ranker: Any) -> bool:
+    """Whether the native loop ranks as ``ranker`` does: shortest-path preferences exactly (not a subclass, which
+    may rank otherwise), their ties drawn from numpy's PCG64."""
+    return type(ranker) is DistanceRanker and type(ranker.generator.bit_generator) is np.random.PCG64
+
+
+_WORD = (1 << 64) - 1
+
+
+def _native_lacam(env: MAPFEnv, ranker: DistanceRanker, shield: PibtShield, budget: SearchBudget,
+                  max_depth: int) -> SearchResult:
+    """``_Search.run`` for a ``DistanceRanker`` in the native core (``src/native/lacam.cpp``): the same draws from
+    the ranker's generator, which is left where the Python loop leaves it, and the same plan."""
+    if shield.priority is None or shield.base is None:
+        raise RuntimeError("call shield.reset(env) before a search")
+    bits = ranker.generator.bit_generator
+    state = bits.state
+    pcg = state["state"]
+    words = np.array([pcg["state"] >> 64, pcg["state"] & _WORD, pcg["inc"] >> 64, pcg["inc"] & _WORD], np.uint64)
+    start = env.occ.cells.copy()
+    plan, solved, nodes = _native.lacam_search(
+        env.grid.blocked, env.grid.pad, start, np.ascontiguousarray(env.goal_cells, dtype=np.int64),
+        env.goal_distances(), np.ascontiguousarray(shield.priority, dtype=np.float64),
+        np.ascontiguousarray(shield.base, dtype=np.float64), words, -1 if budget.nodes is None else budget.nodes,
+        STEPS_PER_NODE, -1.0 if budget.seconds is None else budget.seconds, max_depth)
+    pcg["state"] = int(words[0]) << 64 | int(words[1])
+    bits.state = state
+    env.place(start)
+    return SearchResult(np.asarray(plan), bool(solved), int(nodes))
 
 
 REFINE_GROUP = 8  # agents replanned together in one round (Li et al. 2021's default neighbourhood size)

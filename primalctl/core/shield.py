@@ -140,6 +140,11 @@ class DistanceRanker:
     def reset(self, env: MAPFEnv) -> None:
         self._rng = np.random.default_rng(episode_seed(self.seed + 1, env))
 
+    @property
+    def generator(self) -> np.random.Generator:
+        """The generator breaking ties (LaCAM's native loop draws from its state as ``preferences`` would)."""
+        return self._rng
+
     def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
         return distance_preferences(env, self._rng)
 

@@ -1,0 +1,126 @@
+"""LaCAM's native loop (src/native/lacam.cpp) against the Python reference (core.lacam._Search): the same plans,
+solved flags, node counts and draws from the ranker's generator, for shortest-path preferences."""
+
+import time
+
+import numpy as np
+import pytest
+
+from primalctl.core import lacam as lacam_module
+from primalctl.core.env import MAPFEnv
+from primalctl.core.generators import random_world
+from primalctl.core.lacam import SearchBudget, lacam, native_ranked
+from primalctl.core.paths import validate_paths
+from primalctl.core.shield import DistanceRanker, PibtShield
+from primalctl.core.world import World
+
+
+def started(world: World, seed: int = 0):
+    env = MAPFEnv(world=world, view_size=3, copy_obs=False, max_steps=256)
+    env.reset(options={"world": world})
+    ranker, shield = DistanceRanker(seed), PibtShield(seed)
+    ranker.reset(env)
+    shield.reset(env)
+    return env, ranker, shield
+
+
+def both(world: World, budget: SearchBudget, max_depth: int = 256, seed: int = 0):
+    """The Python and the native search from the same start, and each ranker's generator state afterwards."""
+    env, ranker, shield = started(world, seed)
+    python = lacam_module._Search(env, ranker, shield, max_depth).run(budget)
+    python_state = ranker.generator.bit_generator.state
+    env, ranker, shield = started(world, seed)
+    native = lacam_module._native_lacam(env, ranker, shield, budget, max_depth)
+    np.testing.assert_array_equal(env.occ.cells, env.grid.cells(world.starts))  # back at the start
+    return python, native, python_state, ranker.generator.bit_generator.state
+
+
+def room_and_a_swap() -> World:
+    """A 12x12 room with 40 agents, and walled off beside it a two-cell strip where two agents must swap: never
+    solvable, with far more configurations than any search visits (as in test_lacam_budget)."""
+    room = random_world(np.random.default_rng(7), 2, 12, 0.0, 40)
+    obstacles = np.ones((14, 12), bool)
+    obstacles[:12] = room.obstacles
+    obstacles[13, :2] = False
+    starts = np.concatenate([room.starts, [[13, 0], [13, 1]]])
+    goals = np.concatenate([room.goals, [[13, 1], [13, 0]]])
+    return World(obstacles, starts, goals)
+
+
+# (dim, side, density, agents, world seed, node budget): what the Python search makes of each, pinned.
+WORLDS = {
+    "2d-8-20%-12": ((2, 8, 0.2, 12, [2, 0]), 3000, True, 18),
+    "2d-10-30%-10-closed-corridor": ((2, 10, 0.3, 10, [2, 3]), 3000, False, 2719),  # the stack runs dry
+    "2d-8-10%-40-budget": ((2, 8, 0.1, 40, [2, 8, 1]), 1500, False, 1500),  # the node budget ends it
+    "2d-16-30%-60-long": ((2, 16, 0.3, 60, [2, 16, 4]), 1500, True, 698),
+    "2d-16-30%-60-dry": ((2, 16, 0.3, 60, [2, 16, 3]), 1500, False, 760),
+    "2d-32-20%-64": ((2, 32, 0.2, 64, [2, 0]), 3000, True, 53),
+    "2d-12-0%-60": ((2, 12, 0.0, 60, [2, 1]), 3000, True, 21),
+    "3d-4-10%-8": ((3, 4, 0.1, 8, [3, 2]), 3000, True, 8),
+    "3d-5-20%-50": ((3, 5, 0.2, 50, [3, 5, 3]), 1500, True, 22),
+    "3d-4-0%-40": ((3, 4, 0.0, 40, [3, 4, 1]), 1500, True, 18),
+}
+
+
+@pytest.mark.parametrize("name", WORLDS)
+def test_native_and_python_searches_give_the_same_plans(name):
+    (dim, side, density, agents, seed), nodes, solved, generated = WORLDS[name]
+    world = random_world(np.random.default_rng(seed), dim, side, density, agents)
+    python, native, python_state, native_state = both(world, SearchBudget(nodes))
+    assert (python.solved, python.nodes) == (solved, generated)  # the world is still the one pinned
+    assert (native.solved, native.nodes) == (python.solved, python.nodes)
+    np.testing.assert_array_equal(native.cells, python.cells)
+    assert native_state == python_state  # the generator drew as much, so later draws agree too
+    report = validate_paths(world, started(world)[0].grid.positions(native.cells), require_goals=native.solved)
+    assert report.valid and report.reached == native.solved, str(report)
+
+
+def test_a_budget_of_nodes_a_step_limit_and_another_seed_agree():
+    world = room_and_a_swap()
+    python, native, python_state, native_state = both(world, SearchBudget(300))
+    assert not native.solved and native.nodes == python.nodes == 230  # 3,000 search steps come first
+    np.testing.assert_array_equal(native.cells, python.cells)
+    assert native_state == python_state
+    world = random_world(np.random.default_rng([2, 16, 4]), 2, 16, 0.3, 60)
+    for depth, seed in ((12, 0), (256, 3)):
+        python, native, python_state, native_state = both(world, SearchBudget(800), max_depth=depth, seed=seed)
+        assert (native.solved, native.nodes) == (python.solved, python.nodes)
+        assert len(native.cells) - 1 <= depth
+        np.testing.assert_array_equal(native.cells, python.cells)
+        assert native_state == python_state
+
+
+def test_the_clock_ends_an_endless_native_search():
+    env, ranker, shield = started(room_and_a_swap())
+    t0 = time.perf_counter()
+    found = lacam_module._native_lacam(env, ranker, shield, SearchBudget(nodes=None, seconds=0.05), 256)
+    seconds = time.perf_counter() - t0
+    assert not found.solved and found.nodes > 1
+    assert seconds >= 0.05  # the clock, not the stack running dry, ended it
+    assert seconds < 30.0  # very loose (the machine is shared): the point is that it ends at all
+
+
+class Reranked(DistanceRanker):
+    """A subclass may rank otherwise: the native loop does not stand in for it."""
+
+
+def test_lacam_takes_the_native_loop_only_for_shortest_path_preferences_without_deadlock_detection(monkeypatch):
+    world = random_world(np.random.default_rng([2, 0]), 2, 8, 0.2, 12)
+    assert native_ranked(DistanceRanker()) and not native_ranked(Reranked())
+    calls = []
+    native = lacam_module._native_lacam
+    monkeypatch.setattr(lacam_module, "_native_lacam", lambda *a: calls.append(1) or native(*a))
+    cases = ((DistanceRanker, False, 1), (DistanceRanker, True, 0), (Reranked, False, 0))
+    for ranker_type, deadlock, expected in cases:
+        calls.clear()
+        env, _, shield = started(world)
+        ranker = ranker_type()
+        ranker.reset(env)
+        assert lacam(env, ranker, shield, 3000, 256, deadlock=deadlock).solved
+        assert len(calls) == expected, (ranker_type.__name__, deadlock)
+
+
+def test_the_native_loop_refuses_a_shield_not_reset():
+    env, ranker, _ = started(random_world(np.random.default_rng([2, 0]), 2, 8, 0.2, 12))
+    with pytest.raises(RuntimeError, match=r"call shield.reset\(env\) before a search"):
+        lacam(env, ranker, PibtShield(0), 100, 256)
