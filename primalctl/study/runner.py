@@ -1,0 +1,147 @@
+"""Running the communication study: every arm's training (``primalctl train --steps``, resumed from its
+checkpoint after a kill), then every arm's evaluation on each cell under each protocol (``primalctl eval``, which
+resumes a killed cell itself). Each finished stage leaves a marker, so a rerun does only what is missing."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from primalctl.config import to_dict
+from primalctl.errors import PrimalError
+from primalctl.study.config import Arm, StudyConfig, StudyDim, arm_config, arms, base_config, canonical, parse_cell
+
+
+class StudyError(PrimalError):
+    """The study cannot go on: an inconsistent folder, or a run that failed."""
+
+
+STUDY_FILE = "study.yaml"
+TIMES_FILE = "times.csv"  # in OUT/logs: job, wall seconds (one thread), exit status
+
+
+def _primalctl() -> list[str]:
+    exe = Path(sys.executable).with_name("primalctl")
+    return [str(exe)] if exe.exists() else [sys.executable, "-m", "primalctl.cli"]
+
+
+def claim_folder(out: Path, study: StudyConfig) -> None:
+    """Write the study's canonical config into ``out`` the first time; refuse a folder holding another study."""
+    path = out / STUDY_FILE
+    if path.exists():
+        if yaml.safe_load(path.read_text()) != _plain(canonical(study)):
+            raise StudyError(f"{out} holds a study of another configuration ({path}); rerun with that config or "
+                             "give another --out")
+        return
+    out.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(yaml.safe_dump(_plain(canonical(study)), sort_keys=True))
+    os.replace(tmp, path)
+
+
+def _plain(data):
+    """Tuples as lists, as YAML gives them back."""
+    if isinstance(data, dict):
+        return {k: _plain(v) for k, v in data.items()}
+    if isinstance(data, (list, tuple)):
+        return [_plain(v) for v in data]
+    return data
+
+
+@dataclass(frozen=True)
+class Job:
+    """One subprocess of the study and the marker it leaves when it has finished."""
+
+    name: str
+    argv: list[str]
+    done: Path
+    log: Path
+
+
+def _part(study: StudyConfig, dim: int) -> StudyDim:
+    return next(p for p in study.dims if p.dim == dim)
+
+
+def train_job(out: Path, study: StudyConfig, arm: Arm) -> Job:
+    run = out / "runs" / arm.name
+    steps = str(_part(study, arm.dim).steps)
+    if (run / "checkpoint.pt").exists():
+        argv = [*_primalctl(), "train", "--resume", str(run), "--steps", steps, "--device", "cpu"]
+    else:
+        cfg_file = out / "configs" / f"{arm.name}.yaml"
+        cfg_file.parent.mkdir(parents=True, exist_ok=True)
+        cfg_file.write_text(yaml.safe_dump(_plain(to_dict(arm_config(_part(study, arm.dim), arm))), sort_keys=False))
+        if run.exists():  # killed before its first checkpoint: nothing in it to keep
+            shutil.rmtree(run)
+        argv = [*_primalctl(), "train", "--config", str(cfg_file), "--out", str(run), "--steps", steps,
+                "--device", "cpu"]
+    return Job(f"train {arm.name}", argv, run / "done", out / "logs" / f"train-{arm.name}.log")
+
+
+def eval_dir(out: Path, arm: Arm, shield: str, cell: str) -> Path:
+    side, density, agents = parse_cell(cell)
+    return out / "eval" / arm.name / f"{shield}-{side}-{density:g}-{agents}"
+
+
+def eval_job(out: Path, study: StudyConfig, arm: Arm, shield: str, cell: str) -> Job:
+    side, density, agents = parse_cell(cell)
+    target = eval_dir(out, arm, shield, cell)
+    argv = [*_primalctl(), "eval", "--checkpoint", str(out / "runs" / arm.name / "checkpoint.pt"),
+            "--size", str(side), "--density", str(density), "--agents", str(agents),
+            "--episodes", str(study.episodes), "--seed", str(study.eval_seed), "--shield", shield,
+            "--device", "cpu", "--out", str(target)]
+    if shield == "lacam":
+        argv += ["--lacam-refine", "0"]  # success only: LaCAM's first plans
+    return Job(f"eval {arm.name} {shield} {cell}", argv, target / "results.json", out / "logs" / f"eval-{arm.name}.log")
+
+
+def run_job(job: Job) -> None:
+    """Run ``job`` unless its marker exists; a training run's marker is written once it has finished."""
+    if job.done.exists():
+        return
+    job.log.parent.mkdir(parents=True, exist_ok=True)
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    t0 = time.perf_counter()
+    with open(job.log, "a") as log:
+        rc = subprocess.run(job.argv, stdout=log, stderr=subprocess.STDOUT, env=env).returncode
+    with open(job.log.parent / TIMES_FILE, "a") as fh:  # wall seconds of one thread, killed runs' share lost
+        fh.write(f"{job.name},{time.perf_counter() - t0:.1f},{rc}\n")
+    if rc != 0:
+        raise StudyError(f"{job.name} failed (exit {rc}); see {job.log}, then rerun the study to resume")
+    if job.name.startswith("train "):
+        tmp = job.done.with_suffix(".tmp")
+        tmp.write_text(json.dumps({"argv": job.argv}))
+        os.replace(tmp, job.done)
+
+
+def run_study(out: Path, study: StudyConfig, jobs: int = 1, on_done: Callable[[str], None] = print) -> None:
+    """Train every arm, then evaluate each, ``jobs`` subprocesses at a time (one thread each)."""
+    claim_folder(out, study)
+    todo = arms(study)
+
+    def stage(make: Callable[[], list[Job]]) -> None:
+        pending = [j for j in make() if not j.done.exists()]
+        with ThreadPoolExecutor(max_workers=jobs) as pool:
+            for job, _ in zip(pending, pool.map(run_job, pending), strict=True):
+                on_done(f"done: {job.name}")
+
+    stage(lambda: [train_job(out, study, a) for a in todo])
+    stage(lambda: [eval_job(out, study, a, s, c) for a in evaluated(study) for s in study.shields
+                   for c in _part(study, a.dim).cells])
+
+
+def evaluated(study: StudyConfig) -> list[Arm]:
+    """The arms evaluated: all of them with ``evaluate_sweep``, else those at their recipe's learning rate (the
+    sweep answers claim 3 from the training curves)."""
+    lr0 = {p.dim: base_config(p).lr for p in study.dims}
+    return [a for a in arms(study) if study.evaluate_sweep or a.lr == lr0[a.dim]]

@@ -1,0 +1,94 @@
+"""benchmarks/comm_study.py: the communication study runs every arm, resumes after a kill without redoing what
+was finished, and refuses an inconsistent configuration in one line before anything runs."""
+
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from primalctl.errors import ConfigError
+from primalctl.study.config import arms, load_study
+
+SCRIPT = Path(__file__).parents[2] / "benchmarks" / "comm_study.py"
+RECIPE = {"dim": 2, "workers": 2, "rollout": 8, "lr": 0.001, "il_prob": 1.0, "il_mode": "dagger",
+          "dagger_greedy": 1.0, "expert_time_limit": 0.2, "world": {"distribution": "uniform", "size": 6}}
+
+
+def tiny_study(tmp_path: Path, **changes) -> Path:
+    (tmp_path / "recipe.yaml").write_text(yaml.safe_dump(RECIPE))
+    part = {"dim": 2, "recipe": str(tmp_path / "recipe.yaml"), "pred_steps": [0, 2], "steps": 150, "sizes": [6],
+            "densities": [0.0], "teams": [2], "max_steps": 16, "view_size": 3, "cells": ["6/0/2"]}
+    part.update(changes.pop("part", {}))
+    study = {"dims": [part], "seeds": [0], "greedy": [], "shields": ["none"], "episodes": 1, "eval_seed": 9,
+             **changes}
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(study))
+    return path
+
+
+def run(config: Path, out: Path, **kw) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(SCRIPT), "--config", str(config), "--out", str(out)],
+                          capture_output=True, text=True, **kw)
+
+
+def test_the_study_resumes_after_a_kill_without_training_a_finished_arm_again(tmp_path):
+    config, out = tiny_study(tmp_path), tmp_path / "out"
+    first, second = (out / "runs" / a.name for a in arms(load_study(config)))
+    proc = subprocess.Popen([sys.executable, str(SCRIPT), "--config", str(config), "--out", str(out)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 300
+    while not (first / "done").exists() and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.1)
+    assert (first / "done").exists(), "the first arm never finished"
+    os.killpg(proc.pid, signal.SIGKILL)  # mid-way through the second arm (or its start)
+    proc.wait()
+    assert not (second / "done").exists()
+    kept = (first / "checkpoint.pt").stat().st_mtime_ns
+    res = run(config, out, timeout=600)
+    assert res.returncode == 0, res.stderr
+    assert (first / "checkpoint.pt").stat().st_mtime_ns == kept  # finished work is not redone
+    assert (second / "done").exists()
+    rows = list(csv.DictReader(open(out / "study.csv")))
+    assert [(r["pred_step"], r["prediction"]) for r in rows] == [("0", "boltzmann"), ("2", "boltzmann")]
+    assert all(int(r["agent_steps"]) >= 150 and r["success_none"] != "nan" for r in rows)
+    text = (out / "claims.md").read_text()
+    assert "Claim 1, pred_step 2: final imitation loss" in text and "Claim 2, pred_step 2" in text
+    assert (out / "fig7-2d.png").stat().st_size > 0
+
+
+@pytest.mark.parametrize("changes, fragment", [
+    ({"part": {"pred_steps": [0, 1]}}, "pred_steps [0, 1] need one beyond the view's radius 1"),
+    ({"part": {"pred_steps": [2, 4]}}, "must hold 0 (PRIMAL, the reference)"),
+    ({"eval_seed": 0}, "eval_seed: 0 is also a training seed"),
+    ({"lrs": [0.001, 0.003]}, "lrs: a sweep needs 3 or more learning rates, not 2"),
+    ({"greedy": [4]}, "greedy: pred_step 4 is not among dim 2's pred_steps"),
+    ({"part": {"teams": [40]}}, "world.teams: 40 agents fit no world"),
+    ({"seed": 3}, "seed: unknown key"),
+])
+def test_an_inconsistent_study_is_refused_before_anything_runs(tmp_path, changes, fragment):
+    with pytest.raises(ConfigError, match=None) as exc:
+        load_study(tiny_study(tmp_path, **changes))
+    assert fragment in str(exc.value)
+
+
+def test_the_script_refuses_in_one_line_and_leaves_nothing(tmp_path):
+    res = run(tiny_study(tmp_path, eval_seed=0), tmp_path / "out")
+    assert res.returncode != 0 and "Traceback" not in res.stderr
+    assert res.stderr.strip().count("\n") == 0 and "is also a training seed" in res.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_folder_holding_another_study_is_refused(tmp_path):
+    from primalctl.study.runner import StudyError, claim_folder
+
+    out = tmp_path / "out"
+    claim_folder(out, load_study(tiny_study(tmp_path)))
+    claim_folder(out, load_study(tiny_study(tmp_path)))  # the same study: it resumes
+    with pytest.raises(StudyError, match="holds a study of another configuration"):
+        claim_folder(out, load_study(tiny_study(tmp_path, episodes=2)))
