@@ -141,3 +141,35 @@ def bench_eval(
     console.print(table)
     console.print("network: preset, pred_step (p), heuristic channels (h), view side (v); budgets: 50 ms per step "
                   "(small p0), 150 ms (small p2), 5 ms for the shield")
+
+
+@bench_app.command("plan")
+@reports_errors
+def bench_plan(
+    agents: Annotated[list[int] | None, typer.Option(help="Team sizes (repeat). \\[default: 1000 and 10000]")] = None,
+    episodes: Annotated[int, typer.Option(help="Worlds per team size (median reported).")] = 3,
+    seed: Annotated[int, typer.Option(help="Seed of the worlds.")] = 0,
+    rounds: Annotated[int, typer.Option(help="Refinement rounds (eval's --lacam-refine).")] = 1000,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+) -> None:
+    """Seconds of eval --policy pibt's planning per episode, stage by stage: distance maps, LaCAM's search (native,
+    shortest-path preferences) and the refinement of its plan, on the world eval picks for each team size."""
+    from primalctl.bench.plan_bench import run_plan_bench
+    from primalctl.errors import PrimalError
+
+    teams = tuple(agents or (1000, 10000))
+    if episodes < 1 or rounds < 0 or min(teams) < 1:
+        raise PrimalError("--episodes and --agents must be at least 1, --rounds at least 0")
+    result = run_plan_bench(teams, episodes, seed, rounds)
+    if as_json:
+        print_json(result)
+        return
+    table = compact_table("bench plan: eval --policy pibt, medians per episode",
+                          ["agents", "world", "step\nlimit", "solved", "maps\ns", "search\ns", "nodes",
+                           "refine\ns", "refined\nSoC"], left=2)
+    for r in result["cases"]:
+        table.add_row(f"{r['agents']:,}", r["world"], str(r["max_steps"]), f"{r['solved']}/{r['episodes']}",
+                      f"{r['reset_s']:.2f}", f"{r['search_s']:.2f}", f"{r['nodes']:,.0f}", f"{r['refine_s']:.2f}",
+                      f"{r['refined_soc']:.3f}")
+    console.print(table)
+    console.print(f"maps: reset and distance maps; refine: {rounds} rounds of LNS; refined SoC: after over before")

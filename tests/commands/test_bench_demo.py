@@ -77,3 +77,18 @@ def test_eval_bench_times_the_heuristic_channels():
     row = eval_case(2, "small", 2, 12, 16, 0.1, 2, torch.device("cpu"), heuristic=True)
     assert row["heuristic"] is True and row["pred_step"] == 2
     assert row["reset_ms"] > 0 and row["ms_per_step"] >= row["inference_ms"] > 0
+
+
+def test_plan_bench_times_search_and_refinement_apart():
+    res = runner.invoke(app, ["bench", "plan", "--agents", "30", "--agents", "60", "--episodes", "2", "--json"])
+    assert res.exit_code == 0, res.output
+    cases = json.loads(res.output)["cases"]
+    assert [c["agents"] for c in cases] == [30, 60]
+    for c in cases:
+        assert c["solved"] == 2 and c["episodes"] == 2 and c["nodes"] >= c["steps"] > 0
+        assert c["search_s"] > 0 and c["refine_s"] > 0 and 0 < c["refined_soc"] <= 1.0
+
+
+def test_plan_bench_refuses_an_empty_team():
+    res = runner.invoke(app, ["bench", "plan", "--agents", "0"])
+    assert res.exit_code != 0 and "--agents must be at least 1" in res.output

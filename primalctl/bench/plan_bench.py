@@ -1,0 +1,48 @@
+"""``primalctl bench plan``: eval's PIBT planning at scale, its stages timed apart: the world's distance maps,
+LaCAM's search (the native loop, shortest-path preferences) and the large neighbourhood search that refines its
+plan, on the worlds ``eval --policy pibt --agents N`` picks."""
+
+from __future__ import annotations
+
+import statistics
+import time
+from typing import Any
+
+from primalctl.core.env import MAPFEnv
+from primalctl.core.lacam import LACAM_NODES, SearchBudget, lacam, refine
+from primalctl.core.shield import DistanceRanker, PibtShield, episode_seed
+from primalctl.evaluation.plan import LACAM_REFINE
+from primalctl.evaluation.sources import WorldRequest, build_cells
+
+
+def plan_case(agents: int, episodes: int, seed: int, rounds: int = LACAM_REFINE) -> dict[str, Any]:
+    """Medians over ``episodes`` worlds of the team size's default cell (eval's world for it and step limit)."""
+    cells, _ = build_cells(WorldRequest(2, None, None, agents, episodes, seed))
+    cw = cells[0]
+    rows = []
+    for world in cw.worlds:
+        env = MAPFEnv(world=world, max_steps=cw.cell.max_steps, copy_obs=False)
+        t0 = time.perf_counter()
+        env.reset(options={"world": world})
+        env.goal_distances()
+        t1 = time.perf_counter()
+        ranker, shield = DistanceRanker(), PibtShield(0)
+        ranker.reset(env)
+        shield.reset(env)
+        found = lacam(env, ranker, shield, SearchBudget(LACAM_NODES), cw.cell.max_steps)
+        t2 = time.perf_counter()
+        refined = refine(env, found, rounds, episode_seed(2, env), cw.cell.max_steps)
+        t3 = time.perf_counter()
+        before, after = refined.refined or (1, 1)
+        rows.append({"reset_s": t1 - t0, "search_s": t2 - t1, "refine_s": t3 - t2, "solved": found.solved,
+                     "nodes": found.nodes, "steps": len(found.cells) - 1, "refined_soc": after / before})
+    med = {k: statistics.median(r[k] for r in rows)
+           for k in ("reset_s", "search_s", "refine_s", "nodes", "steps", "refined_soc")}
+    return {"agents": agents, "world": f"{cw.cell.shape[0]}x{cw.cell.shape[1]}, {cw.cell.density:g}",
+            "max_steps": cw.cell.max_steps, "episodes": len(rows), "solved": sum(r["solved"] for r in rows),
+            "rounds": rounds, **med}
+
+
+def run_plan_bench(agents: tuple[int, ...] = (1000, 10000), episodes: int = 3, seed: int = 0,
+                   rounds: int = LACAM_REFINE) -> dict[str, Any]:
+    return {"cases": [plan_case(n, episodes, seed, rounds) for n in agents]}
