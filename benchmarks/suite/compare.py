@@ -3,6 +3,9 @@
     python benchmarks/suite/compare.py --run "default=OUT/model" --run "PIBT=OUT/pibt" \\
         --run "no shield=OUT/none" --csv grid.csv --plot grid.png --paired default,PIBT
 
+With --base CSV (a CSV this script wrote), the runs of that table stand in for their folders and --run adds or
+replaces columns: one run of a published grid re-measured without the others' folders.
+
 Each --run is LABEL=FOLDER[,FOLDER...]; a folder holds an eval's results.json and episodes.csv (a `--suite`
 run or one cell), or folders that do (benchmarks/suite/cells.sh's output). Cells are matched on (dim, side,
 density, agents); runs with the same --seed see the same worlds, episode k of a cell being world k, so runs with
@@ -59,12 +62,34 @@ def _pct(value) -> str:
     return "" if value is None else f"{100 * value:.0f}"
 
 
-def merged_rows(runs: dict) -> list[dict]:
-    """One row per cell: PRIMAL's rate, ODrM*'s (from the run that carried it), and every run's figures."""
+def _value(text: str):
+    if text == "":
+        return None
+    number = float(text)
+    return int(number) if number.is_integer() and "." not in text else number
+
+
+def load_base(path: Path) -> tuple[dict, list[str]]:
+    """The rows of a CSV this script wrote, by cell, and its runs' labels."""
+    with path.open(newline="") as fh:
+        rows = [{k: _value(v) for k, v in r.items()} for r in csv.DictReader(fh)]
+    labels = [c[: -len("_success")] for c in rows[0] if c.endswith("_success") and c != "odrm_success"] if rows else []
+    return {(r["dim"], r["side"], round(float(r["density"]), 2), r["agents"]): r for r in rows}, labels
+
+
+def merged_rows(runs: dict, base: dict | None = None) -> list[dict]:
+    """One row per cell: PRIMAL's rate, ODrM*'s (from the run that carried it, else ``base``'s), ``base``'s runs
+    and every run's figures (a run replacing ``base``'s column of the same label)."""
     rows = []
-    for key in sorted({k for cells, _ in runs.values() for k in cells}):
+    base = base or {}
+    for key in sorted({k for cells, _ in runs.values() for k in cells} | set(base)):
         row = {"dim": key[0], "side": key[1], "density": key[2], "agents": key[3], "primal_published": None,
                "odrm_episodes": None, "odrm_success": None, "odrm_soc_ratio": None}
+        old = base.get(key)
+        if old:
+            row.update({k: v for k, v in old.items() if k not in ("dim", "side", "density", "agents")})
+            row.update({f"{lb}_{f}": None for lb in runs for f in ("episodes", "success", "soc_ratio")})
+            row["odrm_episodes"] = row["odrm_success"] = row["odrm_soc_ratio"] = None  # unless no run carries it
         for label, (cells, _) in runs.items():
             cell = cells.get(key)
             row[f"{label}_episodes"] = cell and cell["episodes"]
@@ -76,6 +101,8 @@ def merged_rows(runs: dict) -> list[dict]:
                 row["odrm_episodes"] = cell["baseline_episodes"]
                 row["odrm_success"] = cell["baseline_success_rate"]
                 row["odrm_soc_ratio"] = cell["baseline_mean_soc_ratio"]
+        if old and row["odrm_success"] is None:
+            row.update({k: old[k] for k in ("odrm_episodes", "odrm_success", "odrm_soc_ratio")})
         rows.append(row)
     return rows
 
@@ -133,6 +160,7 @@ def write_csv(rows: list[dict], path: Path) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--run", action="append", required=True, help="LABEL=FOLDER[,FOLDER...] (repeat)")
+    parser.add_argument("--base", type=Path, help="a CSV this script wrote: its runs beside --run's")
     parser.add_argument("--csv", type=Path)
     parser.add_argument("--plot", type=Path)
     parser.add_argument("--paired", help="A,B: two labels to compare episode by episode")
@@ -141,7 +169,10 @@ def main() -> None:
     for spec in args.run:
         label, _, folders = spec.partition("=")
         runs[label] = load_run(folders)
-    rows, labels = merged_rows(runs), list(runs)
+    base, base_labels = load_base(args.base) if args.base else ({}, [])
+    rows = merged_rows(runs, base)
+    labels = [lb for lb in base_labels if lb not in runs] + list(runs)
+    labels = [lb for lb in base_labels if lb in labels] + [lb for lb in runs if lb not in base_labels]
     print_table(rows, labels)
     print_against_primal(rows, labels)
     if args.paired:
