@@ -17,5 +17,5 @@ expert_inflation: 2.0
 expert_time_limit: 0.3
 expert_fallback: lacam
 ema_decay: 0.995
-world: {distribution: grid, sizes: [10], densities: [0.2, 0.3], teams: [8], max_steps: 96,
+world: {distribution: grid, sizes: [10], densities: [0.1, 0.2], teams: [4, 8], max_steps: 96,
         heuristic: true, neighbour_goals: true, collision_system: sequential, goal_clip: 1.5}
