@@ -4,7 +4,7 @@
 #   python benchmarks/comm_study.py --config benchmarks/comm_study/pilot.yaml --out OUT --jobs 2
 dims:
   - {dim: 2, recipe: benchmarks/comm_study/recipe-2d.yaml, pred_steps: [0, 2, 6], steps: 500000,
-     sizes: [10], densities: [0.1, 0.2], teams: [4, 8], max_steps: 96, cells: ["20/0.2/16"]}
+     sizes: [10], densities: [0.1, 0.2], teams: [4, 8], max_steps: 96, cells: ["10/0.2/8", "20/0.2/16"]}
 seeds: [0, 1, 2]
 greedy: []
 shields: [none]

@@ -87,8 +87,10 @@ def verdict(a: tuple[float, float], b: tuple[float, float], higher: str, lower: 
     """``higher`` when a exceeds b by more than two standard errors of the difference, ``lower`` the other way,
     else no difference."""
     se = math.hypot(a[1], b[1])
-    if not se == se or se == 0:
+    if not se == se:
         return "no spread to judge by (one seed)"
+    if se == 0:
+        return "no difference (every seed alike)" if a[0] == b[0] else "a difference with no spread between seeds"
     d = a[0] - b[0]
     return higher if d > 2 * se else lower if d < -2 * se else "no difference beyond two standard errors"
 

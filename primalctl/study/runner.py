@@ -35,14 +35,24 @@ def _primalctl() -> list[str]:
     return [str(exe)] if exe.exists() else [sys.executable, "-m", "primalctl.cli"]
 
 
+EVALUATION_KEYS = ("cells", "shields", "episodes", "eval_seed", "evaluate_sweep")  # may change between reruns
+
+
+def _training_part(config: dict) -> dict:
+    """The config without what only the evaluation reads: two studies that agree here train the same runs."""
+    kept = {k: v for k, v in config.items() if k not in EVALUATION_KEYS}
+    kept["dims"] = [{k: v for k, v in d.items() if k not in EVALUATION_KEYS} for d in config["dims"]]
+    return kept
+
+
 def claim_folder(out: Path, study: StudyConfig) -> None:
-    """Write the study's canonical config into ``out`` the first time; refuse a folder holding another study."""
+    """Write the study's canonical config into ``out``; refuse a folder whose runs another configuration trained
+    (evaluation cells, shields, episodes and seed may change: a rerun evaluates what is missing)."""
     path = out / STUDY_FILE
     if path.exists():
-        if yaml.safe_load(path.read_text()) != _plain(canonical(study)):
-            raise StudyError(f"{out} holds a study of another configuration ({path}); rerun with that config or "
-                             "give another --out")
-        return
+        if _training_part(yaml.safe_load(path.read_text())) != _training_part(_plain(canonical(study))):
+            raise StudyError(f"{out} holds a study trained with another configuration ({path}); rerun with that "
+                             "config (its evaluation may differ) or give another --out")
     out.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".tmp")
     tmp.write_text(yaml.safe_dump(_plain(canonical(study)), sort_keys=True))

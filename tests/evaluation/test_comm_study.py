@@ -90,5 +90,8 @@ def test_a_folder_holding_another_study_is_refused(tmp_path):
     out = tmp_path / "out"
     claim_folder(out, load_study(tiny_study(tmp_path)))
     claim_folder(out, load_study(tiny_study(tmp_path)))  # the same study: it resumes
-    with pytest.raises(StudyError, match="holds a study of another configuration"):
-        claim_folder(out, load_study(tiny_study(tmp_path, episodes=2)))
+    claim_folder(out, load_study(tiny_study(tmp_path, episodes=2, part={"cells": ["6/0/2", "6/0.1/2"]})))
+    with pytest.raises(StudyError, match="holds a study trained with another configuration"):
+        claim_folder(out, load_study(tiny_study(tmp_path, seeds=[0, 1])))  # another evaluation is fine, not this
+    with pytest.raises(StudyError, match="holds a study trained with another configuration"):
+        claim_folder(out, load_study(tiny_study(tmp_path, part={"steps": 300})))
