@@ -24,6 +24,7 @@ from primalctl.core.generators import primal_world, random_world
 from primalctl.core.grid import PaddedGrid
 from primalctl.core.observation import ObservationSpec, Observer
 from primalctl.core.render import render_ansi, render_rgb
+from primalctl.core.threads import native_threads
 from primalctl.core.world import World
 from primalctl.errors import ConfigError
 
@@ -181,10 +182,12 @@ class MAPFEnv(gym.Env):
 
     def goal_distances(self) -> np.ndarray:
         """(N, volume) int32: shortest distance from every padded cell to each agent's goal, through free cells
-        (the heuristic channels' field, the shield's and PIBT's; computed on first use and kept for the world)."""
+        (the heuristic channels' field, the shield's and PIBT's; computed on first use and kept for the world, on
+        ``core.threads.native_threads()`` threads)."""
         if self._goal_dist is None:
             self._goal_dist = np.empty((self.world.num_agents, self.grid.volume), dtype=np.int32)
-            _native.goal_distances(self.grid.blocked, self.grid.pad, self.goal_cells, self._goal_dist)
+            _native.goal_distances(self.grid.blocked, self.grid.pad, self.goal_cells, self._goal_dist,
+                                   native_threads())
         return self._goal_dist
 
     def place(self, cells: np.ndarray, observe: bool = True) -> None:

@@ -26,6 +26,10 @@ private:
     uint32_t current_ = 0;
 };
 
+// Distance maps to each of goals[n] into out[n x volume] (-1 where unreachable), computed by `threads` threads
+// (>= 1; each map is one thread's, so the maps do not depend on the count). Same values as distance_map.
+void goal_distance_maps(const Grid& g, int64_t n, const int64_t* goals, int32_t* out, int threads);
+
 // Labels the free cells by 4- (2D) or 6-connected (3D) component; blocked cells get -1. Returns the count.
 int64_t label_components(const Grid& g, int32_t* labels);
 

@@ -179,14 +179,15 @@ void distance_map_py(Arr<const uint8_t> blocked, int64_t pad, int64_t src, Arr<i
     ws.distance_map(src, out.data());
 }
 
-void goal_distances_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> goals, Arr<int32_t> out) {
+void goal_distances_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> goals, Arr<int32_t> out,
+                       int threads) {
     Grid g = make_grid(blocked, pad);
     const int64_t n = static_cast<int64_t>(goals.size());
     require_size(out, n * g.volume, "out");
     require_cells(g, goals.data(), n, "goals");
+    if (threads < 1) throw std::invalid_argument("threads must be at least 1, got " + std::to_string(threads));
     nb::gil_scoped_release release;
-    BfsWorkspace ws(g);
-    for (int64_t i = 0; i < n; ++i) ws.distance_map(goals.data()[i], out.data() + i * g.volume);
+    goal_distance_maps(g, n, goals.data(), out.data(), threads);
 }
 
 void heuristic_views_py(Arr<const uint8_t> blocked, int64_t pad, int64_t radius, Arr<const int64_t> cells,
@@ -336,7 +337,8 @@ NB_MODULE(_native, m) {
     m.def("label_components", &label_components_py, "Connected components of the free cells.");
     m.def("pair_distances", &pair_distances_py, "Shortest distances between paired cells (-1 if unreachable).");
     m.def("distance_map", &distance_map_py, "Distances from one cell to every cell (-1 if unreachable).");
-    m.def("goal_distances", &goal_distances_py, "Distance maps (n x volume) to each goal (-1 if unreachable).");
+    m.def("goal_distances", &goal_distances_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("goals"), nb::arg("out"),
+          nb::arg("threads") = 1, "Distance maps (n x volume) to each goal (-1 if unreachable), on `threads` threads.");
     m.def("pibt_shield", &pibt_shield_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("occ"), nb::arg("cells"),
           nb::arg("prefs"), nb::arg("order"), nb::arg("reserved"), nb::arg("actions"), nb::arg("fixed").none() = nb::none(),
           nb::arg("dist").none() = nb::none(), nb::arg("goals").none() = nb::none(),
