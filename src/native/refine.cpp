@@ -1,10 +1,12 @@
 #include "refine.hpp"
 
+#include "hashing.hpp"
+
 #include <algorithm>
+#include <functional>
 #include <random>
 #include <set>
 #include <stdexcept>
-#include <unordered_map>
 
 
 namespace primalctl {
@@ -13,56 +15,12 @@ namespace {
 
 constexpr int64_t kMaxExpansions = 200000;  // space-time A* gives up on one agent after this many expansions
 
-// A set of non-negative keys, emptied in O(1) between searches (each slot remembers the search that filled it).
-class StampSet {
-public:
-    void clear() {
-        if (++stamp_ == 0) {  // wrapped: forget every slot
-            std::fill(stamps_.begin(), stamps_.end(), 0);
-            stamp_ = 1;
-        }
-        size_ = 0;
-    }
-    // true if `key` was not in the set (and is now)
-    bool insert(int64_t key) {
-        if (2 * (size_ + 1) > static_cast<int64_t>(keys_.size())) grow();
-        size_t h = slot(key);
-        while (stamps_[h] == stamp_) {
-            if (keys_[h] == key) return false;
-            h = (h + 1) & (keys_.size() - 1);
-        }
-        stamps_[h] = stamp_;
-        keys_[h] = key;
-        ++size_;
-        return true;
-    }
-
-private:
-    size_t slot(int64_t key) const {
-        return static_cast<size_t>((static_cast<uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> 20) & (keys_.size() - 1);
-    }
-    void grow() {
-        std::vector<int64_t> old;
-        for (size_t h = 0; h < keys_.size(); ++h)
-            if (stamps_[h] == stamp_) old.push_back(keys_[h]);
-        const size_t cap = std::max<size_t>(1024, 2 * keys_.size());
-        keys_.assign(cap, 0);
-        stamps_.assign(cap, 0);
-        stamp_ = 1;
-        size_ = 0;
-        for (int64_t k : old) insert(k);
-    }
-    std::vector<int64_t> keys_;
-    std::vector<uint32_t> stamps_;
-    uint32_t stamp_ = 1;
-    int64_t size_ = 0;
-};
-
 class Refiner {
 public:
     Refiner(const Grid& g, int64_t n, int64_t steps, const int64_t* plan, const int64_t* goals, const int32_t* dist,
             int64_t horizon)
-        : g_(g), n_(n), horizon_(horizon), goals_(goals, goals + n), goal_owner_(g.volume, -1),
+        : g_(g), n_(n), horizon_(horizon), taken_((horizon + 1) * g.volume), goals_(goals, goals + n),
+          goal_owner_(g.volume, -1),
           active_(n, 1), paths_(n), arrival_(n), visits_(n), dist_all_(dist), offsets_(g.n_actions()) {
         for (int a = 0; a < g.n_actions(); ++a) offsets_[a] = g.action_offset(a);
         for (int64_t i = 0; i < n; ++i) {
@@ -77,7 +35,9 @@ public:
             for (int64_t t = 0; t <= a; ++t) paths_[i][t] = plan[t * n + i];
             arrival_[i] = a;
         }
-        res_.reserve(static_cast<size_t>(n * (steps + 1)) * 2);
+        size_t entries = 0;
+        for (const auto& p : paths_) entries += p.size();
+        res_.reserve(entries);
         shortest_.resize(n);
         for (int64_t i = 0; i < n; ++i) {
             shortest_[i] = dist[i * g.volume + paths_[i][0]];
@@ -166,8 +126,9 @@ private:
 
     // Who stands on `cell` at time t among the agents whose paths are in the table (-1: nobody).
     int64_t occupant(int64_t t, int64_t cell) const {
-        auto it = res_.find(key(t, cell));
-        if (it != res_.end()) return it->second;
+        const int64_t at = key(t, cell);
+        const int32_t j = taken_.maybe(at) ? res_.find(at) : -1;
+        if (j >= 0) return j;
         const int32_t k = goal_owner_[cell];
         return (k >= 0 && active_[k] && t > arrival_[k]) ? k : -1;
     }
@@ -193,7 +154,8 @@ private:
         active_[i] = 1;
         for (int64_t t = 0; t <= arrival_[i]; ++t) {
             const int64_t c = paths_[i][t];
-            res_[key(t, c)] = static_cast<int32_t>(i);
+            res_.set(key(t, c), static_cast<int32_t>(i));
+            taken_.set(key(t, c));
             const int32_t k = goal_owner_[c];
             if (k >= 0 && k != i) visits_[k].insert(t);
         }
@@ -204,6 +166,7 @@ private:
         for (int64_t t = 0; t <= arrival_[i]; ++t) {
             const int64_t c = paths_[i][t];
             res_.erase(key(t, c));
+            taken_.clear(key(t, c));
             const int32_t k = goal_owner_[c];
             if (k >= 0 && k != i) visits_[k].erase(visits_[k].find(t));
         }
@@ -224,12 +187,12 @@ private:
         nodes_.assign(1, Node{start, 0, -1});
         open_.clear();
         seen_.clear();  // every way to (t, cell) costs t: the first one generated is as good as any
-        open_.push_back({{f(start, 0), 0}, 0});
+        open_.push_back({rank(f(start, 0), 0), 0});
         seen_.insert(key(0, start));
         int64_t expansions = 0;
         while (!open_.empty() && expansions < kMaxExpansions) {
             std::pop_heap(open_.begin(), open_.end(), std::greater<Entry>());
-            const int64_t idx = open_.back().second;
+            const int64_t idx = open_.back().node;
             open_.pop_back();
             const Node cur = nodes_[idx];
             if (cur.cell == goal && cur.t > last_visit) {
@@ -250,7 +213,7 @@ private:
                 const int64_t k = key(cur.t + 1, next);
                 if (!seen_.insert(k)) continue;
                 nodes_.push_back({next, cur.t + 1, idx});
-                open_.push_back({{f(next, cur.t + 1), -(cur.t + 1)}, static_cast<int64_t>(nodes_.size()) - 1});
+                open_.push_back({rank(f(next, cur.t + 1), cur.t + 1), static_cast<int64_t>(nodes_.size()) - 1});
                 std::push_heap(open_.begin(), open_.end(), std::greater<Entry>());
             }
         }
@@ -262,10 +225,19 @@ private:
         int64_t t;
         int64_t parent;
     };
-    using Entry = std::pair<std::pair<int64_t, int64_t>, int64_t>;  // ((f, -t), node): least f, then latest t
+    // The open list's order: least f, then latest t, then the node made first; f and t below 2^31 (the horizon).
+    struct Entry {
+        uint64_t rank;  // f in the high half, 2^32 - 1 - t in the low one
+        int64_t node;
+        bool operator>(const Entry& o) const { return rank != o.rank ? rank > o.rank : node > o.node; }
+    };
+    static uint64_t rank(int64_t f, int64_t t) {
+        return (static_cast<uint64_t>(f) << 32) | (0xFFFFFFFFull - static_cast<uint64_t>(t));
+    }
 
     const Grid& g_;
     int64_t n_, horizon_;
+    StateBits taken_;  // which (t, cell) res_ holds, for t up to the horizon
     std::vector<int64_t> goals_;
     std::vector<int32_t> goal_owner_;
     std::vector<uint8_t> active_;
@@ -273,7 +245,7 @@ private:
     std::vector<int64_t> arrival_;
     std::vector<int64_t> shortest_;  // each agent's distance from its start to its goal
     std::vector<std::multiset<int64_t>> visits_;  // per agent: times others stand on its goal
-    std::unordered_map<int64_t, int32_t> res_;    // (t, cell) -> agent, up to each agent's arrival
+    StateMap res_;  // (t, cell) -> agent, up to each agent's arrival
     const int32_t* dist_all_;  // n x volume: each agent's distances to its goal (-1: unreachable)
     std::vector<int64_t> offsets_;
     std::vector<Node> nodes_;  // the A*'s scratch, kept between searches
@@ -287,6 +259,7 @@ RefineStats refine_plan(const Grid& g, int64_t n, int64_t steps, const int64_t* 
                         const int32_t* dist, int64_t horizon, int64_t rounds, int64_t group, uint64_t seed, std::vector<int64_t>& out,
                         int64_t& out_steps) {
     if (steps < 0 || horizon < steps) throw std::invalid_argument("the horizon must be at least the plan's length");
+    if (horizon >= (int64_t{1} << 31)) throw std::invalid_argument("the horizon must be below 2^31 steps");
     Refiner r(g, n, steps, plan, goals, dist, horizon);
     RefineStats s;
     s.cost_before = r.cost();

@@ -1,0 +1,46 @@
+"""Refinement on pinned worlds gives the plans the code gave before its reservation table changed (recorded
+then: the same rounds kept, the same sums of costs, the same cells, as a sha256 prefix of the int64 plan), and
+every refined plan is valid under the collision model."""
+
+import hashlib
+
+import numpy as np
+import pytest
+
+from primalctl import _native
+from primalctl.core.env import MAPFEnv
+from primalctl.core.generators import random_world
+from primalctl.core.lacam import lacam
+from primalctl.core.paths import validate_paths
+from primalctl.core.shield import DistanceRanker, PibtShield
+
+# (dim, size, density, agents, k): improved, failed, sum of costs before -> after, steps, plan sha256[:16];
+# 300 rounds of 8 agents, seed 1234 + k, horizon 512
+RECORDED = [
+    ((2, 20, 0.2, 48, 0), 42, 258, 1027, 704, 30, "d614ac690bcebe0a"),
+    ((2, 32, 0.1, 120, 1), 90, 210, 3724, 2798, 55, "36738f4c0491ad72"),
+    ((3, 8, 0.1, 40, 2), 9, 291, 347, 309, 13, "a556ed7410ab5e71"),
+    ((2, 64, 0.2, 400, 3), 238, 62, 28045, 23169, 116, "37eca1351a4a15d5"),
+]
+
+
+@pytest.mark.parametrize("case, improved, failed, before, after, steps, sha", RECORDED)
+def test_refined_plans_are_the_recorded_ones(case, improved, failed, before, after, steps, sha):
+    dim, size, density, agents, k = case
+    world = random_world(np.random.default_rng([11, dim, size, k]), dim, size, density, agents)
+    env = MAPFEnv(world=world, view_size=3, copy_obs=False, max_steps=512)
+    env.reset(options={"world": world})
+    ranker, shield = DistanceRanker(), PibtShield(0)
+    ranker.reset(env)
+    shield.reset(env)
+    found = lacam(env, ranker, shield, 3000, 512)
+    assert found.solved
+    plan, rounds, kept, gave_up, cost_before, cost_after = _native.refine_plan(
+        env.grid.blocked, env.grid.pad, np.ascontiguousarray(found.cells, dtype=np.int64),
+        np.ascontiguousarray(env.goal_cells, dtype=np.int64), env.goal_distances(), 512, 300, 8, 1234 + k)
+    plan = np.ascontiguousarray(plan, dtype=np.int64)
+    assert (rounds, kept, gave_up, cost_before, cost_after) == (300, improved, failed, before, after)
+    assert (plan.shape[0] - 1, hashlib.sha256(plan.tobytes()).hexdigest()[:16]) == (steps, sha)
+    report = validate_paths(world, env.grid.positions(plan))
+    assert report.valid and report.reached, str(report)
+    assert report.sum_of_costs == after
