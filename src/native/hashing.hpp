@@ -150,6 +150,8 @@ public:
     explicit StateBits(int64_t limit)
         : limit_(limit <= 8 * kMaxBytes ? limit : 0), words_(static_cast<size_t>((limit_ + 63) / 64), 0) {}
 
+    // every key below the limit asked for has its bit (false when the bits were too many to keep)
+    bool complete() const { return limit_ > 0; }
     // false: the key is surely absent; true: it may be present (or lies beyond the bits)
     bool maybe(int64_t key) const { return key >= limit_ || (words_[key >> 6] >> (key & 63)) & 1; }
     void set(int64_t key) {

@@ -21,7 +21,8 @@ public:
             int64_t horizon)
         : g_(g), n_(n), horizon_(horizon), taken_((horizon + 1) * g.volume), goals_(goals, goals + n),
           goal_owner_(g.volume, -1),
-          active_(n, 1), paths_(n), arrival_(n), visits_(n), dist_all_(dist), offsets_(g.n_actions()) {
+          active_(n, 1), paths_(n), arrival_(n), visits_(n), dist_all_(dist), offsets_(g.n_actions()),
+          seen_bits_((horizon + 1) * g.volume) {
         for (int a = 0; a < g.n_actions(); ++a) offsets_[a] = g.action_offset(a);
         for (int64_t i = 0; i < n; ++i) {
             if (goal_owner_[goals[i]] >= 0) throw std::invalid_argument("two agents share a goal");
@@ -184,11 +185,12 @@ private:
         const int64_t floor = last_visit + 1;
         if (floor > bound) return false;
         auto f = [&](int64_t cell, int64_t t) { return std::max<int64_t>(t + dist[cell], floor); };
+        // every way to (t, cell) costs t: the first one generated is as good as any
+        forget_seen();
         nodes_.assign(1, Node{start, 0, -1});
         open_.clear();
-        seen_.clear();  // every way to (t, cell) costs t: the first one generated is as good as any
         open_.push_back({rank(f(start, 0), 0), 0});
-        seen_.insert(key(0, start));
+        first_seen(key(0, start));
         int64_t expansions = 0;
         while (!open_.empty() && expansions < kMaxExpansions) {
             std::pop_heap(open_.begin(), open_.end(), std::greater<Entry>());
@@ -211,13 +213,27 @@ private:
                 if (occupant(cur.t + 1, next) >= 0) continue;                   // somebody is there next
                 if (off != 0 && !may_follow(cur.t, cur.cell, next)) continue;  // no swap, no rotation
                 const int64_t k = key(cur.t + 1, next);
-                if (!seen_.insert(k)) continue;
+                if (!first_seen(k)) continue;
                 nodes_.push_back({next, cur.t + 1, idx});
                 open_.push_back({rank(f(next, cur.t + 1), cur.t + 1), static_cast<int64_t>(nodes_.size()) - 1});
                 std::push_heap(open_.begin(), open_.end(), std::greater<Entry>());
             }
         }
         return false;
+    }
+
+    // The states the search has generated: one bit each where the bits cover the horizon (cleared by walking
+    // the last search's nodes, which are exactly those states), else a hashed set.
+    bool first_seen(int64_t k) {
+        if (!seen_bits_.complete()) return seen_.insert(k);
+        if (seen_bits_.maybe(k)) return false;
+        seen_bits_.set(k);
+        return true;
+    }
+
+    void forget_seen() {
+        if (!seen_bits_.complete()) return seen_.clear();
+        for (const Node& nd : nodes_) seen_bits_.clear(key(nd.t, nd.cell));
     }
 
     struct Node {
@@ -250,7 +266,8 @@ private:
     std::vector<int64_t> offsets_;
     std::vector<Node> nodes_;  // the A*'s scratch, kept between searches
     std::vector<Entry> open_;
-    StampSet seen_;
+    StampSet seen_;       // ... when the bits do not
+    StateBits seen_bits_;  // generated (t, cell) of the running search
 };
 
 }  // namespace
