@@ -24,8 +24,11 @@ RECORDED = [
 ]
 
 
+# a horizon of 2^30 steps: one bit per (t, cell) would take too much memory, so the searches use the hashed
+# tables alone; no bound reaches 512 on these worlds, so the plans are the same
+@pytest.mark.parametrize("horizon", [512, 2**30])
 @pytest.mark.parametrize("case, improved, failed, before, after, steps, sha", RECORDED)
-def test_refined_plans_are_the_recorded_ones(case, improved, failed, before, after, steps, sha):
+def test_refined_plans_are_the_recorded_ones(case, improved, failed, before, after, steps, sha, horizon):
     dim, size, density, agents, k = case
     world = random_world(np.random.default_rng([11, dim, size, k]), dim, size, density, agents)
     env = MAPFEnv(world=world, view_size=3, copy_obs=False, max_steps=512)
@@ -37,7 +40,7 @@ def test_refined_plans_are_the_recorded_ones(case, improved, failed, before, aft
     assert found.solved
     plan, rounds, kept, gave_up, cost_before, cost_after = _native.refine_plan(
         env.grid.blocked, env.grid.pad, np.ascontiguousarray(found.cells, dtype=np.int64),
-        np.ascontiguousarray(env.goal_cells, dtype=np.int64), env.goal_distances(), 512, 300, 8, 1234 + k)
+        np.ascontiguousarray(env.goal_cells, dtype=np.int64), env.goal_distances(), horizon, 300, 8, 1234 + k)
     plan = np.ascontiguousarray(plan, dtype=np.int64)
     assert (rounds, kept, gave_up, cost_before, cost_after) == (300, improved, failed, before, after)
     assert (plan.shape[0] - 1, hashlib.sha256(plan.tobytes()).hexdigest()[:16]) == (steps, sha)
