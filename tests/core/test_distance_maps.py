@@ -75,13 +75,16 @@ def test_a_bad_thread_count_is_refused():
     ({"PRIMALCTL_THREADS": "3", "OMP_NUM_THREADS": "1"}, 3),  # primalctl's own variable first
     ({"OMP_NUM_THREADS": "1"}, 1),                           # then the convention the project's runs use
     ({"PRIMALCTL_THREADS": " ", "OMP_NUM_THREADS": "2"}, 2),  # blank counts as unset
+    ({"OMP_NUM_THREADS": "3,1"}, 3),                         # OpenMP's nested list: its first level
 ])
 def test_thread_count_from_the_environment(environ, threads):
     assert native_threads(environ) == threads
 
 
 def test_thread_count_defaults_to_the_usable_cores():
-    assert native_threads({}) >= 1
+    cores = native_threads({})
+    assert cores >= 1
+    assert native_threads({"OMP_NUM_THREADS": "lots"}) == cores  # not primalctl's variable: ignored
 
 
 @pytest.mark.parametrize("value", ["0", "two", "-1", "1.5"])
