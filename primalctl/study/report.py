@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from primalctl.study.config import Arm, StudyConfig, arms, view_radius
+from primalctl.study.config import Arm, StudyConfig, arms, base_config, view_radius
 from primalctl.study.runner import TIMES_FILE, eval_dir
 
 
@@ -33,20 +33,13 @@ def read_curve(run: Path) -> dict[str, np.ndarray]:
     return {c: np.array([float(r[c]) if r.get(c) not in (None, "") else np.nan for r in rows]) for c in cols}
 
 
-def smooth(values: np.ndarray) -> np.ndarray:
-    w = max(1, len(values) // 20)
-    return np.convolve(values, np.ones(w) / w, mode="valid") if len(values) >= w else values
-
-
 def converged_at(curve: dict[str, np.ndarray]) -> tuple[float, float]:
     """The final imitation loss and the episodes after which the smoothed loss first came within
     ``CONVERGED_WITHIN`` of it."""
     loss = curve["loss_imitation"]
     final = float(np.mean(loss[-max(1, int(len(loss) * FINAL_SHARE)):]))
-    sm = smooth(loss)
-    offset = len(loss) - len(sm)
-    hit = np.nonzero(sm <= final * (1 + CONVERGED_WITHIN))[0]
-    k = int(hit[0]) + offset if len(hit) else len(loss) - 1
+    hit = np.nonzero(smooth_full(loss) <= final * (1 + CONVERGED_WITHIN))[0]
+    k = int(hit[0]) if len(hit) else len(loss) - 1
     return final, float(curve["episodes"][k])
 
 
@@ -151,8 +144,6 @@ def smooth_full(values: np.ndarray) -> np.ndarray:
 
 def _main_groups(study: StudyConfig, dim: int) -> dict[int, list[Arm]]:
     part = next(p for p in study.dims if p.dim == dim)
-    from primalctl.study.config import base_config
-
     lr0 = base_config(part).lr
     return {p: [a for a in arms(study) if a.dim == dim and a.pred_step == p and a.prediction == "boltzmann"
                 and a.lr == lr0 and a.seed in study.seeds] for p in part.pred_steps}
@@ -167,8 +158,6 @@ def _fmt(x: tuple[float, float], scale: float = 1.0, digits: int = 3) -> str:
 
 def claims(out: Path, study: StudyConfig, results: dict[str, ArmResult]) -> list[str]:
     """The paper's claims, one section per dimension, with the numbers behind each verdict."""
-    from primalctl.study.config import base_config
-
     lines = ["# Does communication help? The study's answers", "",
              f"Means ± one standard error over seeds {list(study.seeds)}; a difference is called one only beyond "
              "two standard errors. Converged: the smoothed imitation loss first within "
