@@ -5,7 +5,7 @@
 
 Each world (generated as eval generates them, world k from default_rng((seed, k)); ``--dim 3`` for 3D) is searched
 as eval searches it (the PIBT policy's ranker, shield and node budget, ``--lacam-nodes``; the step limit as the
-horizon) by ``core.lacam._Search`` (the Python reference) and by ``core.lacam.lacam`` (the native loop), in turn,
+horizon) by ``core.lacam.LacamSearch`` (the Python reference) and by ``core.lacam.lacam`` (the native loop), in turn,
 ``--repeats`` times; the two plans must be identical. Prints per cell the median seconds of each and their ratio,
 then the median ratio over every world.
 """
@@ -19,7 +19,7 @@ import time
 import numpy as np
 
 from primalctl.core.env import MAPFEnv
-from primalctl.core.lacam import SearchResult, _Search, lacam
+from primalctl.core.lacam import LacamSearch, SearchResult, lacam
 from primalctl.evaluation.plan import policy_for_dim
 from primalctl.evaluation.sources import WorldRequest, build_cells
 
@@ -30,7 +30,7 @@ def timed(policy, env: MAPFEnv, horizon: int, native: bool) -> tuple[SearchResul
     if native:
         found = lacam(env, policy.ranker, policy.shield, policy.budget, horizon)
     else:
-        found = _Search(env, policy.ranker, policy.shield, horizon).run(policy.budget)
+        found = LacamSearch(env, policy.ranker, policy.shield, horizon).run(policy.budget)
     return found, time.perf_counter() - t0
 
 

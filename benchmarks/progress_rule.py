@@ -33,7 +33,7 @@ from primalctl.evaluation.sources import WorldRequest, build_cells
 RULES = ("all", "top", "none", "deadlock")
 
 
-class RuledSearch(lacam_module._Search):
+class RuledSearch(lacam_module.LacamSearch):
     """LaCAM with the network's raw preferences, re-ordered distance first for the agents ``rule`` names."""
 
     def __init__(self, *args, rule: str, **kwargs) -> None:

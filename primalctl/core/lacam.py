@@ -16,7 +16,7 @@ groups of agents replanned by space-time A* around the others, kept only when ch
 
 With shortest-path preferences (``core.shield.DistanceRanker``, ``eval --policy pibt``) and no deadlock detection
 the whole search runs in the native core (``src/native/lacam.cpp``), which draws the ranker's tie-breaks from its
-generator's state as the Python loop does and so returns the same plans; ``_Search`` stays the reference, and
+generator's state as the Python loop does and so returns the same plans; ``LacamSearch`` stays the reference, and
 searches with any other ranker (a network's) run in it.
 
 A ranking policy takes part through ``preferences(env, obs, info)`` and, when it has memory (a recurrent network),
@@ -82,8 +82,9 @@ class SearchResult:
     refined: tuple[int, int] | None = None  # sum of costs before and after ``refine`` (None: not refined)
 
 
-class _Search:
-    """One LaCAM search from where ``env``'s agents stand (see the module)."""
+class LacamSearch:
+    """One LaCAM search from where ``env``'s agents stand (see the module): the Python loop, the reference of the
+    native one and the one network rankers use; public so that benchmarks may time it or change a rule of it."""
 
     def __init__(self, env: MAPFEnv, ranker: Any, shield: PibtShield, max_depth: int, deadlock: bool = False) -> None:
         self.env, self.ranker, self.shield, self.max_depth = env, ranker, shield, max_depth
@@ -206,7 +207,7 @@ def lacam(env: MAPFEnv, ranker: Any, shield: PibtShield, budget: SearchBudget | 
     budget = budget if isinstance(budget, SearchBudget) else SearchBudget(budget)
     if native_ranked(ranker) and not deadlock:
         return _native_lacam(env, ranker, shield, budget, max_depth)
-    return _Search(env, ranker, shield, max_depth, deadlock).run(budget)
+    return LacamSearch(env, ranker, shield, max_depth, deadlock).run(budget)
 
 
 def native_ranked(ranker: Any) -> bool:
@@ -220,7 +221,7 @@ _WORD = (1 << 64) - 1
 
 def _native_lacam(env: MAPFEnv, ranker: DistanceRanker, shield: PibtShield, budget: SearchBudget,
                   max_depth: int) -> SearchResult:
-    """``_Search.run`` for a ``DistanceRanker`` in the native core (``src/native/lacam.cpp``): the same draws from
+    """``LacamSearch.run`` for a ``DistanceRanker`` in the native core (``src/native/lacam.cpp``): the same draws from
     the ranker's generator, which is left where the Python loop leaves it, and the same plan."""
     if shield.priority is None or shield.base is None:
         raise RuntimeError("call shield.reset(env) before a search")

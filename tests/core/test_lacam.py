@@ -167,7 +167,7 @@ def test_deadlock_detection_looks_two_to_four_configurations_back_among_the_same
     env = started(world)
     shield = PibtShield(0)
     shield.reset(env)
-    search = lacam_module._Search(env, StayFirst(), shield, 256, deadlock=True)
+    search = lacam_module.LacamSearch(env, StayFirst(), shield, 256, deadlock=True)
     path = [[[2, 2], [1, 2], [0, 3]], [[2, 2], [1, 1], [0, 4]], [[2, 1], [0, 1], [0, 4]], [[2, 2], [0, 1], [0, 4]]]
     nodes = []
     for positions in path:

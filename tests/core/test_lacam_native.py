@@ -1,4 +1,4 @@
-"""LaCAM's native loop (src/native/lacam.cpp) against the Python reference (core.lacam._Search): the same plans,
+"""LaCAM's native loop (src/native/lacam.cpp) against the Python reference (core.lacam.LacamSearch): the same plans,
 solved flags, node counts and draws from the ranker's generator, for shortest-path preferences."""
 
 import time
@@ -27,7 +27,7 @@ def started(world: World, seed: int = 0):
 def both(world: World, budget: SearchBudget, max_depth: int = 256, seed: int = 0):
     """The Python and the native search from the same start, and each ranker's generator state afterwards."""
     env, ranker, shield = started(world, seed)
-    python = lacam_module._Search(env, ranker, shield, max_depth).run(budget)
+    python = lacam_module.LacamSearch(env, ranker, shield, max_depth).run(budget)
     python_state = ranker.generator.bit_generator.state
     env, ranker, shield = started(world, seed)
     native = lacam_module._native_lacam(env, ranker, shield, budget, max_depth)
