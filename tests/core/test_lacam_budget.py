@@ -4,6 +4,7 @@ import time
 
 import numpy as np
 import pytest
+from lacam_worlds import room_and_a_swap  # tests/core/lacam_worlds.py
 
 from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
@@ -21,18 +22,6 @@ def search(world: World, budget):
     t0 = time.perf_counter()
     found = lacam(env, ranker, shield, budget, 256)
     return found, time.perf_counter() - t0
-
-
-def room_and_a_swap() -> World:
-    """A 12x12 room with 40 agents, and walled off beside it a two-cell strip where two agents must swap: never
-    solvable, with far more configurations than any search visits, so only a budget ends the search."""
-    room = random_world(np.random.default_rng(7), 2, 12, 0.0, 40)
-    obstacles = np.ones((14, 12), bool)
-    obstacles[:12] = room.obstacles
-    obstacles[13, :2] = False
-    starts = np.concatenate([room.starts, [[13, 0], [13, 1]]])
-    goals = np.concatenate([room.goals, [[13, 1], [13, 0]]])
-    return World(obstacles, starts, goals)
 
 
 def test_the_clock_alone_ends_a_search_that_would_not_end():

@@ -5,6 +5,7 @@ import time
 
 import numpy as np
 import pytest
+from lacam_worlds import room_and_a_swap  # tests/core/lacam_worlds.py
 
 from primalctl.core import lacam as lacam_module
 from primalctl.core.env import MAPFEnv
@@ -33,18 +34,6 @@ def both(world: World, budget: SearchBudget, max_depth: int = 256, seed: int = 0
     native = lacam_module._native_lacam(env, ranker, shield, budget, max_depth)
     np.testing.assert_array_equal(env.occ.cells, env.grid.cells(world.starts))  # back at the start
     return python, native, python_state, ranker.generator.bit_generator.state
-
-
-def room_and_a_swap() -> World:
-    """A 12x12 room with 40 agents, and walled off beside it a two-cell strip where two agents must swap: never
-    solvable, with far more configurations than any search visits (as in test_lacam_budget)."""
-    room = random_world(np.random.default_rng(7), 2, 12, 0.0, 40)
-    obstacles = np.ones((14, 12), bool)
-    obstacles[:12] = room.obstacles
-    obstacles[13, :2] = False
-    starts = np.concatenate([room.starts, [[13, 0], [13, 1]]])
-    goals = np.concatenate([room.goals, [[13, 1], [13, 0]]])
-    return World(obstacles, starts, goals)
 
 
 # (dim, side, density, agents, world seed, node budget): what the Python search makes of each, pinned.
