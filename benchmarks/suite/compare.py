@@ -171,8 +171,7 @@ def main() -> None:
         runs[label] = load_run(folders)
     base, base_labels = load_base(args.base) if args.base else ({}, [])
     rows = merged_rows(runs, base)
-    labels = [lb for lb in base_labels if lb not in runs] + list(runs)
-    labels = [lb for lb in base_labels if lb in labels] + [lb for lb in runs if lb not in base_labels]
+    labels = base_labels + [lb for lb in runs if lb not in base_labels]  # a replaced run keeps its place
     print_table(rows, labels)
     print_against_primal(rows, labels)
     if args.paired:
