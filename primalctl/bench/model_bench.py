@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 import torch
+from torch.utils.flop_counter import FlopCounterMode
 
 from primalctl import __version__
 from primalctl.config import load_config
@@ -21,7 +22,7 @@ from primalctl.core.shield import PibtShield
 from primalctl.evaluation.shielded import DistanceGuided
 from primalctl.models.checkpoint import spec_of
 from primalctl.models.config import ModelConfig, TrainConfig
-from primalctl.models.network import build_network, count_parameters
+from primalctl.models.network import PrimalNet, build_network, count_parameters
 from primalctl.models.policy import ModelPolicy
 from primalctl.models.trainer import Trainer, pick_device
 
@@ -47,15 +48,59 @@ def train_case(dim: int, preset: str, pred: int, device: str, updates: int, quic
         rates = []
         for _ in range(max(1, updates)):
             rates.append(trainer.update()["samples_per_s"])
+        ceiling = gradient_ceiling(trainer.net, rollout, workers * agents, trainer.device, max(1, updates))
     return {"dim": dim, "preset": preset, "pred_step": pred, "workers": workers, "agents": agents,
-            "rollout": rollout, "samples_per_s": statistics.median(rates), "repeats": rates}
+            "rollout": rollout, "samples_per_s": statistics.median(rates), "repeats": rates, **ceiling}
+
+
+def gradient_ceiling(net: PrimalNet, steps: int, batch: int, device: torch.device, repeats: int) -> dict[str, float]:
+    """What the gradient step alone costs: the network's forward and backward over a (steps, batch) sequence
+    like an update's (random inputs; the cost does not depend on them), its FLOPs per sample (counted by
+    torch's FlopCounterMode), the samples per second it runs at (median of ``repeats``; the ceiling of a whole
+    update, which also collects the rollout) and the GFLOP/s that is."""
+    spec = net.spec
+    view = torch.rand(steps, batch, spec.channels, *(spec.view_size,) * spec.dim, device=device)
+    goal = torch.rand(steps, batch, spec.goal_size, device=device)
+    state = net.initial_state(batch, device)
+
+    def once() -> None:
+        out = net.forward_sequence(view, goal, state)
+        (out.logits.sum() + out.value.sum() + out.blocking.sum()).backward()
+
+    with FlopCounterMode(display=False) as counter:
+        once()
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        once()
+        if device.type == "cuda":
+            torch.cuda.synchronize()
+        times.append(time.perf_counter() - t0)
+    net.zero_grad(set_to_none=True)
+    seconds, flops = statistics.median(times), counter.get_total_flops()
+    return {"mflop_per_sample": flops / (steps * batch) / 1e6, "gradient_samples_per_s": steps * batch / seconds,
+            "gradient_gflops": flops / seconds / 1e9}
+
+
+def matmul_gflops(device: torch.device, n: int = 2048, repeats: int = 5) -> float:
+    """This machine's dense float32 matrix-product rate (GFLOP/s, best of ``repeats``): the peak the network's
+    convolutions are measured against."""
+    a = torch.rand(n, n, device=device)
+    best = float("inf")
+    for _ in range(repeats + 1):
+        t0 = time.perf_counter()
+        a @ a
+        if device.type == "cuda":
+            torch.cuda.synchronize()
+        best = min(best, time.perf_counter() - t0)
+    return 2 * n**3 / best / 1e9
 
 
 def run_train_bench(device: str = "cpu", updates: int = 3, quick: bool = False,
                     cases: list[tuple[int, str, int]] | None = None) -> dict[str, Any]:
     dev = pick_device(device)
     rows = [train_case(d, p, k, str(dev), updates, quick) for d, p, k in (cases or TRAIN_CASES)]
-    return {"benchmark": "train", **_meta(dev), "cases": rows}
+    return {"benchmark": "train", **_meta(dev), "matmul_gflops": matmul_gflops(dev), "cases": rows}
 
 
 def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density: float, steps: int,

@@ -110,8 +110,10 @@ def bench_train(
     if as_json:
         print_json(result)
         return
-    console.print(_cases_table(f"bench train ({result['device']}, {result['torch_threads']} threads)",
-                               result["cases"], ["dim", "preset", "pred_step", "workers", "agents", "samples_per_s"]))
+    console.print(_cases_table(f"bench train ({result['device']}, {result['torch_threads']} threads; matrix "
+                               f"products at {result['matmul_gflops']:.0f} GFLOP/s)", result["cases"],
+                               ["dim", "preset", "pred_step", "workers", "agents", "samples_per_s",
+                                "gradient_samples_per_s", "mflop_per_sample", "gradient_gflops"]))
 
 
 @bench_app.command("eval")

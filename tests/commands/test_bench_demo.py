@@ -57,6 +57,33 @@ def test_train_bench_measures_samples_per_second():
     result = run_train_bench(device="cpu", updates=1, quick=True, cases=[(2, "small", 0), (3, "small", 2)])
     assert [c["dim"] for c in result["cases"]] == [2, 3]
     assert all(c["samples_per_s"] > 0 for c in result["cases"])
+    assert all(c["gradient_samples_per_s"] > 0 and c["gradient_gflops"] > 0 for c in result["cases"])
+    assert result["matmul_gflops"] > 0
+    # a 3D view of the same side costs more per sample than a 2D one (7^3 against 11^2 cells, 3^3 kernels)
+    assert result["cases"][1]["mflop_per_sample"] > result["cases"][0]["mflop_per_sample"]
+
+
+def test_gradient_ceiling_counts_flops_per_sample():
+    """The FLOPs per sample of the gradient step do not depend on the batch's shape (each sample costs the same),
+    and are those of the forward pass and its backward: more than twice the forward's alone."""
+    import torch
+    from torch.utils.flop_counter import FlopCounterMode
+
+    from primalctl.bench.model_bench import gradient_ceiling
+    from primalctl.config import load_config
+    from primalctl.models.checkpoint import spec_of
+    from primalctl.models.config import ModelConfig, TrainConfig
+    from primalctl.models.network import build_network
+
+    cfg = load_config(TrainConfig, {"dim": 2, "world": {"view_size": 7}})
+    net = build_network(spec_of(cfg), ModelConfig("small"))
+    a = gradient_ceiling(net, 2, 3, torch.device("cpu"), 1)
+    b = gradient_ceiling(net, 4, 5, torch.device("cpu"), 1)
+    assert abs(a["mflop_per_sample"] - b["mflop_per_sample"]) < 1e-9 * a["mflop_per_sample"] + 1e-12
+    with torch.no_grad(), FlopCounterMode(display=False) as fwd:
+        net.forward_sequence(torch.rand(2, 3, net.spec.channels, 7, 7), torch.rand(2, 3, net.spec.goal_size),
+                             net.initial_state(3))
+    assert a["mflop_per_sample"] > 2 * fwd.get_total_flops() / 6 / 1e6
 
 
 def test_eval_bench_json():
