@@ -28,7 +28,7 @@ SCHEMA_VERSION = 1
 WORLDS = "worlds"
 RUNS = "runs"
 SOLUTIONS = "solutions"
-_COMPRESS = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
+COMPRESS = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
 
 
 def key(index: int) -> str:
@@ -109,7 +109,7 @@ class Dataset:
         g = self._f[WORLDS][key(index)]
         name = str(g.attrs.get("name", ""))
         world = World(g["obstacles"][()].astype(bool), g["starts"][()], g["goals"][()], name=name)
-        return WorldRecord(index, world, _decode_attrs(g.attrs))
+        return WorldRecord(index, world, decode_attrs(g.attrs))
 
     def world(self, index: int) -> World:
         return self.record(index).world
@@ -135,14 +135,15 @@ class Dataset:
     def runs(self) -> list[dict[str, Any]]:
         if RUNS not in self._f:
             return []
-        return [_decode_attrs(self._f[RUNS][k].attrs) for k in sorted(self._f[RUNS])]
+        return [decode_attrs(self._f[RUNS][k].attrs) for k in sorted(self._f[RUNS])]
 
     def group(self, name: str) -> h5py.Group | None:
         """A top-level group (e.g. solutions) for the modules that own it; None if absent."""
         return self._f[name] if name in self._f else None
 
 
-def _decode_attrs(attrs: h5py.AttributeManager) -> dict[str, Any]:
+def decode_attrs(attrs: h5py.AttributeManager) -> dict[str, Any]:
+    """HDF5 attributes as Python values (``encode_attrs``' ``*_json`` ones parsed back); the paths file's too."""
     out: dict[str, Any] = {}
     for k, v in attrs.items():
         if isinstance(v, bytes):
@@ -158,7 +159,8 @@ def _decode_attrs(attrs: h5py.AttributeManager) -> dict[str, Any]:
     return out
 
 
-def _encode_attrs(target: h5py.AttributeManager, attrs: dict[str, Any]) -> None:
+def encode_attrs(target: h5py.AttributeManager, attrs: dict[str, Any]) -> None:
+    """``attrs`` as HDF5 attributes: scalars as they are, containers and None as JSON under ``<key>_json``."""
     for k, v in attrs.items():
         if isinstance(v, (dict, list, tuple)) or v is None:
             target[k + "_json"] = json.dumps(v, sort_keys=True)
@@ -170,7 +172,7 @@ def read_solution(f: h5py.File, index: int) -> SolutionRecord | None:
     if SOLUTIONS not in f or key(index) not in f[SOLUTIONS]:
         return None
     g = f[SOLUTIONS][key(index)]
-    attrs = _decode_attrs(g.attrs)
+    attrs = decode_attrs(g.attrs)
     paths = g["paths"][()].astype(np.int64) if "paths" in g else None
     return SolutionRecord(index, str(attrs.get("status", "")), paths, attrs)
 
@@ -225,11 +227,11 @@ class DatasetWriter:
     def add_run(self, attrs: dict[str, Any]) -> int:
         runs = self.file.require_group(RUNS)
         index = len(runs)
-        _encode_attrs(runs.create_group(key(index)).attrs, attrs)
+        encode_attrs(runs.create_group(key(index)).attrs, attrs)
         return index
 
     def set_attrs(self, attrs: dict[str, Any]) -> None:
-        _encode_attrs(self.file.attrs, attrs)
+        encode_attrs(self.file.attrs, attrs)
 
     def put_solution(self, index: int, paths: np.ndarray | None, attrs: dict[str, Any]) -> None:
         """Store (or replace) the expert result of world ``index``."""
@@ -240,19 +242,19 @@ class DatasetWriter:
         g = sols.create_group(name)
         if paths is not None:
             dtype = np.int16 if paths.size == 0 or int(np.abs(paths).max()) < 2**15 else np.int32
-            g.create_dataset("paths", data=paths.astype(dtype), chunks=True, **_COMPRESS)
-        _encode_attrs(g.attrs, attrs)
+            g.create_dataset("paths", data=paths.astype(dtype), chunks=True, **COMPRESS)
+        encode_attrs(g.attrs, attrs)
 
     def add_world(self, world: World, attrs: dict[str, Any]) -> int:
         worlds = self.file.require_group(WORLDS)
         index = len(worlds)
         g = worlds.create_group(key(index))
-        g.create_dataset("obstacles", data=world.obstacles.astype(np.uint8), chunks=True, **_COMPRESS)
+        g.create_dataset("obstacles", data=world.obstacles.astype(np.uint8), chunks=True, **COMPRESS)
         for name in ("starts", "goals"):
-            g.create_dataset(name, data=getattr(world, name).astype(np.int32), chunks=True, **_COMPRESS)
+            g.create_dataset(name, data=getattr(world, name).astype(np.int32), chunks=True, **COMPRESS)
         base = {"dim": world.dim, "shape": list(world.shape), "num_agents": world.num_agents,
                 "density": world.density, "name": world.name}
-        _encode_attrs(g.attrs, {**base, **attrs})
+        encode_attrs(g.attrs, {**base, **attrs})
         return index
 
 

@@ -206,7 +206,7 @@ def lacam(env: MAPFEnv, ranker: Any, shield: PibtShield, budget: SearchBudget | 
     configuration with the most agents on their goals. ``env`` stands at the start again afterwards."""
     budget = budget if isinstance(budget, SearchBudget) else SearchBudget(budget)
     if native_ranked(ranker) and not deadlock:
-        return _native_lacam(env, ranker, shield, budget, max_depth)
+        return native_lacam(env, ranker, shield, budget, max_depth)
     return LacamSearch(env, ranker, shield, max_depth, deadlock).run(budget)
 
 
@@ -219,8 +219,8 @@ def native_ranked(ranker: Any) -> bool:
 _WORD = (1 << 64) - 1
 
 
-def _native_lacam(env: MAPFEnv, ranker: DistanceRanker, shield: PibtShield, budget: SearchBudget,
-                  max_depth: int) -> SearchResult:
+def native_lacam(env: MAPFEnv, ranker: DistanceRanker, shield: PibtShield, budget: SearchBudget,
+                 max_depth: int) -> SearchResult:
     """``LacamSearch.run`` for a ``DistanceRanker`` in the native core (``src/native/lacam.cpp``): the same draws from
     the ranker's generator, which is left where the Python loop leaves it, and the same plan."""
     if shield.priority is None or shield.base is None:

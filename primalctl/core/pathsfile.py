@@ -17,7 +17,7 @@ import h5py
 import numpy as np
 
 from primalctl import __version__
-from primalctl.core.dataset import _COMPRESS, _decode_attrs, _encode_attrs, key
+from primalctl.core.dataset import COMPRESS, decode_attrs, encode_attrs, key
 from primalctl.core.world import World
 from primalctl.errors import DatasetError
 
@@ -45,12 +45,12 @@ def write_episodes(path: str | Path, episodes: list[tuple[World, np.ndarray, dic
             group = f.create_group("episodes")
             for i, (world, paths, attrs) in enumerate(episodes):
                 g = group.create_group(key(i))
-                g.create_dataset("obstacles", data=world.obstacles.astype(np.uint8), chunks=True, **_COMPRESS)
+                g.create_dataset("obstacles", data=world.obstacles.astype(np.uint8), chunks=True, **COMPRESS)
                 g.create_dataset("starts", data=world.starts.astype(np.int32))
                 g.create_dataset("goals", data=world.goals.astype(np.int32))
                 dtype = np.int16 if max(world.shape) < 2**15 else np.int32
-                g.create_dataset("paths", data=np.asarray(paths).astype(dtype), chunks=True, **_COMPRESS)
-                _encode_attrs(g.attrs, {"name": world.name, **attrs})
+                g.create_dataset("paths", data=np.asarray(paths).astype(dtype), chunks=True, **COMPRESS)
+                encode_attrs(g.attrs, {"name": world.name, **attrs})
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
@@ -90,6 +90,6 @@ def read_episode(path: str | Path, index: int) -> Episode:
         if not 0 <= index < n:
             raise DatasetError(f"episode {index} is not in {path}, which holds {n} episodes (0..{n - 1})")
         g = f["episodes"][key(index)]
-        attrs = _decode_attrs(g.attrs)
+        attrs = decode_attrs(g.attrs)
         world = World(g["obstacles"][()].astype(bool), g["starts"][()], g["goals"][()], name=str(attrs.get("name", "")))
         return Episode(index, world, g["paths"][()].astype(np.int64), attrs)

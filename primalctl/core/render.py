@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 
-def _palette(n: int) -> np.ndarray:
+def palette(n: int) -> np.ndarray:
     """n distinct, deterministic colours (golden-angle hues)."""
     hues = (np.arange(n) * 0.61803398875) % 1.0
     h6 = hues * 6.0
@@ -44,7 +44,7 @@ def render_rgb(obstacles: np.ndarray, positions: np.ndarray, goals: np.ndarray, 
     img = np.where(grid[..., None], np.uint8(60), np.uint8(235)).astype(np.uint8)
     img = np.repeat(np.repeat(img, scale, axis=0), scale, axis=1)
     img = np.repeat(img, 3, axis=2) if img.shape[2] == 1 else img
-    colours = _palette(len(pos))
+    colours = palette(len(pos))
     q = max(1, scale // 4)
     for i, g in enumerate(gl):
         r, c = g[0] * scale, g[1] * scale

@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.animation import PillowWriter  # noqa: E402
 
-from primalctl.core.render import _palette  # noqa: E402
+from primalctl.core.render import palette  # noqa: E402
 from primalctl.evaluation.errors import EvaluationError  # noqa: E402
 from primalctl.evaluation.runner import EpisodeRecord  # noqa: E402
 
@@ -35,7 +35,7 @@ def frame_steps(lengths: Sequence[int], max_frames: int = MAX_FRAMES) -> list[np
 
 
 def _colours(n: int) -> np.ndarray:
-    return _palette(n).astype(float) / 255.0
+    return palette(n).astype(float) / 255.0
 
 
 class _View2D:

@@ -48,7 +48,7 @@ def _worker_job(factory: PolicyFactory, job: Job) -> EpisodeRecord:
     return _run(_WORKER_POLICY[0], job)
 
 
-def _share_cores(threads: int) -> None:
+def share_cores(threads: int) -> None:
     """Worker initializer: ``threads`` threads for the network (before torch is imported), unless the user set it."""
     os.environ.setdefault("OMP_NUM_THREADS", str(threads))
 
@@ -92,7 +92,7 @@ class JobRunner:
             return _serial(self._policy, jobs, progress)
         if self._pool is None:
             self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
-                                             initializer=_share_cores, initargs=(worker_threads(self.workers),))
+                                             initializer=share_cores, initargs=(worker_threads(self.workers),))
         results: list[EpisodeRecord | None] = [None] * len(jobs)
         futures = {self._pool.submit(_worker_job, self.factory, _portable(job)): i for i, job in enumerate(jobs)}
         try:

@@ -170,7 +170,7 @@ class Collector:
         self.slots = [Slot() for _ in range(cfg.workers)]
         self.mismatches = 0
 
-    def _env_for(self, world, back_rule: bool = True) -> MAPFEnv:
+    def env_for(self, world, back_rule: bool = True) -> MAPFEnv:
         """``back_rule``: PRIMAL's training mask, which also forbids stepping back to the cell just left. DAgger
         episodes go without it, as evaluation does: the expert may rightly step back, and the rule depends on
         the previous position, which the observation does not show."""
@@ -180,7 +180,9 @@ class Collector:
                        goal_clip=w.goal_clip, collision_system=w.collision_system, training=back_rule, blocking=True,
                        rewards=to_dict(self.cfg.rewards), copy_obs=False)
 
-    def _start(self, slot: Slot, imitation: bool = False) -> None:
+    def start_episode(self, slot: Slot, imitation: bool = False) -> None:
+        """A new episode in ``slot``: an RL one, or an imitation one (a replayed demonstration, or with ``il_mode:
+        dagger`` one the policy acts in and the expert labels)."""
         dagger = imitation and self.cfg.il_mode == "dagger"
         if dagger and self.cfg.replay_share and self.rng.random() < self.cfg.replay_share:
             dagger = False  # this one replays a stored demonstration (replay_share)
@@ -188,7 +190,7 @@ class Collector:
         world = demo[0] if demo else self.source.world(self.rng)
         if slot.env is not None:
             self.actor.forget(slot.env)
-        slot.env = self._env_for(world, back_rule=not dagger)
+        slot.env = self.env_for(world, back_rule=not dagger)
         slot.env.reset(options={"world": world})
         slot.imitation = demo is not None or dagger
         lacam_nodes = self.cfg.expert_fallback_nodes if self.cfg.expert_fallback == "lacam" else 0
@@ -212,18 +214,18 @@ class Collector:
         slots = [Slot() for _ in range(min(episodes, self.cfg.workers))]
         started = 0
         for slot in slots:
-            self._start(slot, imitation=True)
+            self.start_episode(slot, imitation=True)
             started += 1
-        open_seg = [self._segment(slot, segs) for slot in slots]
+        open_seg = [self.open_segment(slot, segs) for slot in slots]
         active = [i for i, s in enumerate(slots) if s.imitation]
         while active:
-            ended = self._advance(open_seg, stats, [slots[i] for i in active], active)
+            ended = self.advance(open_seg, stats, [slots[i] for i in active], active)
             for i in ended:
                 if started < episodes:
-                    self._start(slots[i], imitation=True)
+                    self.start_episode(slots[i], imitation=True)
                     started += 1
                     if slots[i].imitation:
-                        open_seg[i] = self._segment(slots[i], segs)
+                        open_seg[i] = self.open_segment(slots[i], segs)
             active = [i for i in active if slots[i].running and slots[i].imitation]
         for slot in slots:  # these environments are done with: drop their prediction mirrors
             if slot.env is not None:
@@ -242,25 +244,26 @@ class Collector:
         open_seg: list[Segment] = []
         for slot in self.slots:
             if not slot.running:
-                self._start(slot, imitation=self._dagger_coin())
-            open_seg.append(self._segment(slot, segs))
+                self.start_episode(slot, imitation=self._dagger_coin())
+            open_seg.append(self.open_segment(slot, segs))
         stats: list[EpisodeStats] = []
         for _ in range(self.cfg.rollout):
-            ended = self._advance(open_seg, stats, self.slots, list(range(len(self.slots))))
+            ended = self.advance(open_seg, stats, self.slots, list(range(len(self.slots))))
             self._bootstrap([i for i in ended if not open_seg[i].terminal], open_seg)
             for i in ended:
-                self._start(self.slots[i], imitation=self._dagger_coin())
-                open_seg[i] = self._segment(self.slots[i], segs)
+                self.start_episode(self.slots[i], imitation=self._dagger_coin())
+                open_seg[i] = self.open_segment(self.slots[i], segs)
         self._bootstrap([i for i, seg in enumerate(open_seg) if len(seg)], open_seg)
         return [s for s in segs if len(s)], stats
 
     @staticmethod
-    def _segment(slot: Slot, segs: list[Segment]) -> Segment:
+    def open_segment(slot: Slot, segs: list[Segment]) -> Segment:
+        """A new segment of ``slot``'s episode from its current recurrent state, appended to ``segs``."""
         seg = Segment(slot.imitation, (slot.state[0].clone(), slot.state[1].clone()))
         segs.append(seg)
         return seg
 
-    def _advance(self, open_seg: list[Segment], stats: list[EpisodeStats], slots: list[Slot],
+    def advance(self, open_seg: list[Segment], stats: list[EpisodeStats], slots: list[Slot],
                  index: list[int]) -> list[int]:
         """One step of ``slots`` (open segments ``open_seg[index[k]]``); returns the indices whose episode ended."""
         state = (torch.cat([s.state[0] for s in slots], 1), torch.cat([s.state[1] for s in slots], 1))

@@ -31,7 +31,7 @@ def both(world: World, budget: SearchBudget, max_depth: int = 256, seed: int = 0
     python = lacam_module.LacamSearch(env, ranker, shield, max_depth).run(budget)
     python_state = ranker.generator.bit_generator.state
     env, ranker, shield = started(world, seed)
-    native = lacam_module._native_lacam(env, ranker, shield, budget, max_depth)
+    native = lacam_module.native_lacam(env, ranker, shield, budget, max_depth)
     np.testing.assert_array_equal(env.occ.cells, env.grid.cells(world.starts))  # back at the start
     return python, native, python_state, ranker.generator.bit_generator.state
 
@@ -82,7 +82,7 @@ def test_a_budget_of_nodes_a_step_limit_and_another_seed_agree():
 def test_the_clock_ends_an_endless_native_search():
     env, ranker, shield = started(room_and_a_swap())
     t0 = time.perf_counter()
-    found = lacam_module._native_lacam(env, ranker, shield, SearchBudget(nodes=None, seconds=0.05), 256)
+    found = lacam_module.native_lacam(env, ranker, shield, SearchBudget(nodes=None, seconds=0.05), 256)
     seconds = time.perf_counter() - t0
     assert not found.solved and found.nodes > 1
     assert seconds >= 0.05  # the clock, not the stack running dry, ended it
@@ -97,8 +97,8 @@ def test_lacam_takes_the_native_loop_only_for_shortest_path_preferences_without_
     world = random_world(np.random.default_rng([2, 0]), 2, 8, 0.2, 12)
     assert native_ranked(DistanceRanker()) and not native_ranked(Reranked())
     calls = []
-    native = lacam_module._native_lacam
-    monkeypatch.setattr(lacam_module, "_native_lacam", lambda *a: calls.append(1) or native(*a))
+    native = lacam_module.native_lacam
+    monkeypatch.setattr(lacam_module, "native_lacam", lambda *a: calls.append(1) or native(*a))
     cases = ((DistanceRanker, False, 1), (DistanceRanker, True, 0), (Reranked, False, 0))
     for ranker_type, deadlock, expected in cases:
         calls.clear()

@@ -22,14 +22,14 @@ def test_two_workers_equal_one():
 
 
 def test_workers_share_the_cores_for_the_network_threads(monkeypatch):
-    from primalctl.evaluation.parallel import _share_cores, worker_threads
+    from primalctl.evaluation.parallel import share_cores, worker_threads
 
     assert worker_threads(2, cores=2) == 1 and worker_threads(2, cores=16) == 8 and worker_threads(4, cores=2) == 1
     monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
-    _share_cores(3)
+    share_cores(3)
     assert os.environ["OMP_NUM_THREADS"] == "3"
     monkeypatch.setenv("OMP_NUM_THREADS", "5")  # the user's own setting wins
-    _share_cores(1)
+    share_cores(1)
     assert os.environ["OMP_NUM_THREADS"] == "5"
 
 

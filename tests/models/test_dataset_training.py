@@ -38,7 +38,7 @@ def test_replay_share_splits_imitation_between_stored_demonstrations_and_dagger(
         replayed = 0
         for _ in range(40):
             slot = tr.collector.slots[0]
-            tr.collector._start(slot, imitation=True)
+            tr.collector.start_episode(slot, imitation=True)
             assert slot.imitation
             replayed += slot.labeller is None  # a replay: the stored expert actions, no online labelling
             if slot.labeller is None:

@@ -154,6 +154,6 @@ def test_training_rewards_reach_the_rl_environments():
     env = MAPFEnv(world=world_from_ascii("A.a"), view_size=5)
     collector = Collector(cfg, TeamActor(forced_net(env, RIGHT), pred_step=0), WorldSource(cfg),
                           np.random.default_rng(0))
-    made = collector._env_for(world_from_ascii("A.a\nB.b"))
+    made = collector.env_for(world_from_ascii("A.a\nB.b"))
     assert made.config.rewards.blocking == -1.0 and made.config.rewards.collision == -3.0
     assert made.config.rewards.move == -0.3  # the rest stay Table 1's

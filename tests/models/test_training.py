@@ -413,14 +413,14 @@ def test_dagger_greedy_episodes_act_by_argmax_over_valid_actions(tmp_path):
 
     tr = Trainer(tiny(il_mode="dagger", il_prob=1.0, dagger_greedy=1.0), tmp_path / "run", device="cpu")
     slot = tr.collector.slots[0]
-    tr.collector._start(slot, imitation=True)
+    tr.collector.start_episode(slot, imitation=True)
     assert slot.greedy and slot.labeller is not None
     env = slot.env
     step = tr.actor.step([env], slot.state, sample=True, valid_only=True)
     before = env.positions.copy()
     expected = np.where(step.valid, step.out.logits.float().numpy(), -np.inf).argmax(axis=1)
     tr.actor.step = lambda *a, **k: step  # replay this step inside the collector
-    tr.collector._advance([tr.collector._segment(slot, [])], [], [slot], [0])
+    tr.collector.advance([tr.collector.open_segment(slot, [])], [], [slot], [0])
     probe = type(env)(world=env.world, view_size=env.config.view_size)  # the same first state, stepped by hand
     probe.reset()
     np.testing.assert_array_equal(probe.positions, before)
