@@ -20,7 +20,7 @@ import numpy as np
 
 from primalctl.core.env import MAPFEnv
 from primalctl.core.lacam import LacamSearch, SearchResult, lacam
-from primalctl.evaluation.plan import policy_for_dim
+from primalctl.evaluation.inference import Inference
 from primalctl.evaluation.sources import WorldRequest, build_cells
 
 
@@ -45,7 +45,7 @@ def main() -> None:
     args = parser.parse_args()
     if not args.cell:
         parser.error("no worlds: give --cell SIDE,DENSITY,AGENTS (may repeat)")
-    _, policy = policy_for_dim("pibt", args.dim, None, 0, "cpu", shield="lacam", lacam_nodes=args.lacam_nodes)
+    policy = Inference(policy="pibt", dim=args.dim, shield="lacam", lacam_nodes=args.lacam_nodes).resolved()()
     ratios = []
     print(f"{'world':18} {'solved':>6} {'nodes':>6} {'python s':>9} {'native s':>9} {'ratio':>7}")
     for spec in args.cell:

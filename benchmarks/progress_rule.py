@@ -26,7 +26,7 @@ from primalctl.core import lacam as lacam_module
 from primalctl.core.env import MAPFEnv
 from primalctl.core.paths import costs
 from primalctl.core.shield import distance_first
-from primalctl.evaluation.plan import policy_for_dim
+from primalctl.evaluation.inference import Inference
 from primalctl.evaluation.shielded import DistanceGuided
 from primalctl.evaluation.sources import WorldRequest, build_cells
 
@@ -65,9 +65,9 @@ def main() -> None:
     if not args.cell:
         parser.error("no worlds: give --cell SIDE,DENSITY,AGENTS (it may repeat)")
     sample = False if args.greedy else None
-    _, policy = policy_for_dim(args.policy, 2, args.checkpoint, 0, "cpu", sample, shield="lacam",
-                               lacam_nodes=args.lacam_nodes, lacam_refine=0,
-                               heuristic=True if args.policy == "model" else None)
+    policy = Inference(policy=args.policy, checkpoint=args.checkpoint, sample=sample, shield="lacam",
+                       lacam_nodes=args.lacam_nodes, lacam_refine=0,
+                       heuristic=True if args.policy == "model" else None).resolved()()
     ranker = policy.ranker.ranker if isinstance(policy.ranker, DistanceGuided) else policy.ranker
     trained = policy.env_kwargs() if hasattr(policy, "env_kwargs") else {}
     rows = []

@@ -24,8 +24,8 @@ from primalctl.core.env import MAPFEnv
 from primalctl.core.lacam import lacam, refine
 from primalctl.core.paths import costs
 from primalctl.core.shield import episode_seed
+from primalctl.evaluation.inference import Inference
 from primalctl.evaluation.metrics import lower_bounds
-from primalctl.evaluation.plan import policy_for_dim
 from primalctl.evaluation.sources import WorldRequest, build_cells
 
 
@@ -58,8 +58,8 @@ def main() -> None:
     args = parser.parse_args()
     if not args.cell and not args.map:
         parser.error("no worlds: give --cell SIDE,DENSITY,AGENTS or --map MAP_FILE:AGENTS (either may repeat)")
-    _, policy = policy_for_dim(args.policy, args.dim, None, 0, "cpu", shield="lacam", lacam_nodes=args.lacam_nodes,
-                               lacam_refine=0)
+    policy = Inference(policy=args.policy, dim=args.dim, shield="lacam", lacam_nodes=args.lacam_nodes,
+                       lacam_refine=0).resolved()()
     trained = policy.env_kwargs() if hasattr(policy, "env_kwargs") else {}
     rows = []
     worlds = sources(args)

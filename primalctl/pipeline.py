@@ -89,11 +89,11 @@ def _episodes(name: str, path: Path, cfg: DemoConfig) -> list[DemoRow]:
 def _shipped(summary: DemoSummary, cfg: DemoConfig, log: Callable[[str], None]) -> None:
     """The shipped model of each dimension, with eval's default inference, on every world; animates the first."""
     from primalctl.evaluation.animate import write_animation
-    from primalctl.evaluation.plan import policy_for_dim
+    from primalctl.evaluation.inference import Inference
     from primalctl.evaluation.runner import run_episode
 
     for dim in sorted({r.dim for r in summary.rows}):
-        _, policy = policy_for_dim("model", dim, None, 0, "cpu")  # eval's defaults, as `primalctl eval` takes them
+        policy = Inference(dim=dim).resolved()()  # eval's defaults, as `primalctl eval` takes them
         summary.shipped[dim] = policy.name
         for row in (r for r in summary.rows if r.dim == dim):
             with Dataset(summary.out_dir / row.dataset) as ds:

@@ -11,7 +11,7 @@ from typing import Any
 from primalctl.core.env import MAPFEnv
 from primalctl.core.lacam import LACAM_NODES, SearchBudget, lacam, refine
 from primalctl.core.shield import DistanceRanker, PibtShield, episode_seed
-from primalctl.evaluation.plan import LACAM_REFINE
+from primalctl.evaluation.inference import LACAM_REFINE
 from primalctl.evaluation.sources import WorldRequest, build_cells
 
 

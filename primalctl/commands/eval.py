@@ -145,6 +145,7 @@ def eval_cmd(
     from primalctl.core.collision import COLLISION_SYSTEMS
     from primalctl.evaluation.baseline import BaselineSpec
     from primalctl.evaluation.errors import EvaluationError
+    from primalctl.evaluation.inference import Inference
     from primalctl.evaluation.pipeline import EvalSpec
     from primalctl.evaluation.plan import check_dimension, model_choice, plan_outputs, policy_for
     from primalctl.evaluation.report import results_table
@@ -160,8 +161,11 @@ def eval_cmd(
     check_dimension(cells, model)
     model = model.for_protocol(cells, unshielded)  # PRIMAL's test: the shipped model chosen for it
     plan_outputs(out, save_paths, animate, workers)
-    factory, built = policy_for(policy, cells, checkpoint, model.pred_step, device, sample, bf16, model.heuristic,
-                                temperature, shield, lacam_nodes, lacam_refine, model.view, time_limit)
+    inference = Inference(policy=policy, checkpoint=None if checkpoint is None else str(checkpoint),
+                          pred_step=model.pred_step, heuristic=model.heuristic, view=model.view, sample=sample,
+                          temperature=temperature, bf16=bf16, device=device, shield=shield, lacam_nodes=lacam_nodes,
+                          time_limit=time_limit, lacam_refine=lacam_refine)
+    factory, built = policy_for(inference, cells)  # the worlds' dimension; every option checked
     if note:
         console.print(note)
     base = BaselineSpec(baseline, baseline_time_limit, baseline_inflation).check() if baseline else None

@@ -1,6 +1,6 @@
 """Many episodes, in this process or over ``workers`` spawned processes, results in job order.
 
-Each worker builds its own policy once, from the picklable ``PolicyFactory``, on its first job ('spawn'
+Each worker builds its own policy once, from the picklable ``Factory``, on its first job ('spawn'
 context: no state is inherited, which is safe with threads and GPU libraries in the parent); a
 ``JobRunner`` keeps its workers from one batch of jobs (a cell) to the next. An error in a
 worker (a ``PrimalError`` such as an unreadable checkpoint) reaches the caller unchanged. Each worker gets
@@ -19,7 +19,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 
 from primalctl.core.world import World
-from primalctl.evaluation.policy import BatchPolicy, PolicyFactory
+from primalctl.evaluation.policy import BatchPolicy, Factory
 from primalctl.evaluation.runner import EpisodeRecord, run_episode
 
 Progress = Callable[[int], None]
@@ -42,7 +42,7 @@ def _run(policy: BatchPolicy, job: Job) -> EpisodeRecord:
                        collision_system=job.collision_system)
 
 
-def _worker_job(factory: PolicyFactory, job: Job) -> EpisodeRecord:
+def _worker_job(factory: Factory, job: Job) -> EpisodeRecord:
     if not _WORKER_POLICY:
         _WORKER_POLICY.append(factory())
     return _run(_WORKER_POLICY[0], job)
@@ -69,7 +69,7 @@ class JobRunner:
     one batch to the next (each builds its policy once). Use as a context manager; ``policy``: an already
     built policy for the serial case (saves building it twice)."""
 
-    def __init__(self, factory: PolicyFactory, workers: int = 1, policy: BatchPolicy | None = None) -> None:
+    def __init__(self, factory: Factory, workers: int = 1, policy: BatchPolicy | None = None) -> None:
         self.factory, self.workers, self._policy = factory, workers, policy
         self._pool: ProcessPoolExecutor | None = None
 

@@ -13,7 +13,7 @@ from primalctl.evaluation.cells import Cell, CellWorlds
 from primalctl.evaluation.journal import Journal
 from primalctl.evaluation.metrics import EpisodeMetrics, aggregate, episode_metrics, solution_metrics
 from primalctl.evaluation.parallel import Job, JobRunner
-from primalctl.evaluation.policy import BatchPolicy, PolicyFactory
+from primalctl.evaluation.policy import BatchPolicy, Factory
 from primalctl.evaluation.published import published_success
 from primalctl.evaluation.runner import EpisodeRecord
 
@@ -25,7 +25,7 @@ BASELINE_KEYS = ("episodes", "success_rate", "mean_episode_length", "mean_makesp
 
 @dataclass(frozen=True)
 class EvalSpec:
-    factory: PolicyFactory
+    factory: Factory
     policy_name: str
     cells: list[CellWorlds]
     pred_steps: int = 0

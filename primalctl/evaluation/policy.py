@@ -6,8 +6,9 @@ business. The runner replaces actions that ``info["valid_actions"]`` forbids by 
 (paper 5.2), unless the policy sets ``replace_invalid = False``: a scripted policy that plans under the
 collision model itself (``ExpertReplay``), whose "follow the agent ahead" moves the stricter mask forbids.
 
-Worker processes cannot share a policy object, so evaluation passes a ``PolicyFactory`` (a module-level
-function and its keyword arguments, both picklable) and each worker builds its own policy.
+Worker processes cannot share a policy object, so evaluation passes a picklable ``Factory`` (eval's
+``Inference``, or a ``PolicyFactory``: a module-level function and its keyword arguments) and each worker builds
+its own policy.
 """
 
 from __future__ import annotations
@@ -19,21 +20,22 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
 from primalctl.core.baselines import ShortestPathPolicy
 from primalctl.core.env import MAPFEnv
 from primalctl.core.grid import action_deltas
-from primalctl.core.lacam import SearchBudget
 from primalctl.core.observation import ObservationSpec
 from primalctl.core.shield import DistanceRanker
 from primalctl.core.world import World
 from primalctl.errors import PrimalError
 from primalctl.evaluation.errors import EvaluationError
 from primalctl.evaluation.shielded import DistanceGuided, shielded
-from primalctl.shipped import shipped_model_path
+
+if TYPE_CHECKING:
+    from primalctl.evaluation.inference import Inference
 
 
 @runtime_checkable
@@ -111,12 +113,22 @@ class ExpertReplay:
         return moves_to_actions(self._current[t], self._current[t + 1])
 
 
-# -- factories (picklable: a module-level function and its keyword arguments) -----------------------------
+# -- factories (picklable: built again in each worker process) -------------------------------------------
+
+
+class Factory(Protocol):
+    """Builds a policy in whichever process calls it; ``fingerprint`` is what decides its actions (JSON), which a
+    resumed evaluation must match. ``evaluation.inference.Inference`` is eval's; ``PolicyFactory`` any other."""
+
+    def __call__(self) -> BatchPolicy: ...
+
+    def fingerprint(self) -> dict: ...
 
 
 @dataclass(frozen=True)
 class PolicyFactory:
-    """Builds a policy in whichever process calls it."""
+    """A module-level function and its keyword arguments (for policies eval's options do not describe, such as
+    the expert's replay)."""
 
     fn: Any
     kwargs: dict = field(default_factory=dict)
@@ -125,32 +137,18 @@ class PolicyFactory:
         return self.fn(**self.kwargs)
 
     def fingerprint(self) -> dict:
-        """What decides this policy's actions: its function, its options, and for a model the checkpoint's
-        (or the shipped model's) content hash (for ``journal``: a resumed evaluation must be the same one)."""
-        from primalctl.evaluation.journal import file_digest
-
-        kwargs = dict(self.kwargs)
-        budget = kwargs.pop("budget", None)
-        if budget is not None:  # eval's options, the time limit only when given: older journals keep their key
-            kwargs["lacam_nodes"] = budget.nodes
-            if budget.seconds is not None:
-                kwargs["time_limit"] = budget.seconds
-        if self.fn is model_policy:
-            path = kwargs.get("checkpoint")
-            if path is None:
-                path = shipped_model_path(kwargs["dim"], kwargs["pred_step"], kwargs.get("heuristic", False),
-                                          kwargs.get("view"))
-            kwargs["checkpoint"] = file_digest(Path(path)) if Path(path).is_file() else str(path)
-        return {"fn": f"{self.fn.__module__}.{self.fn.__qualname__}", "kwargs": kwargs}
+        return {"fn": f"{self.fn.__module__}.{self.fn.__qualname__}", "kwargs": self.kwargs}
 
 
-def shortest_path_policy() -> BatchPolicy:
+def build_policy(inference: Inference) -> BatchPolicy:
+    """The policy a resolved ``Inference`` describes: a trained model (``model_policy``), PIBT under the shield, or
+    greedy shortest-path steps."""
+    if inference.policy == "model":
+        return model_policy(inference)
+    if inference.policy == "pibt":  # shortest-path preferences under the shield (LaCAM with them: 'lacam')
+        return shielded(DistanceRanker(), inference.shield, inference.budget, "PIBT (shortest-path preferences)",
+                        inference.lacam_refine)
     return ShortestPathBaseline()
-
-
-def pibt_policy(shield: str = "lacam", budget: SearchBudget = SearchBudget(), lacam_refine: int = 0) -> BatchPolicy:
-    """PIBT: shortest-path preferences under the collision shield, no network (LaCAM with them: 'lacam')."""
-    return shielded(DistanceRanker(), shield, budget, "PIBT (shortest-path preferences)", lacam_refine)
 
 
 def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
@@ -196,31 +194,16 @@ def checkpoint_observation(checkpoint: str | Path) -> ObservationSpec:
         return observation_of(path)
 
 
-def model_policy(checkpoint: str | None, dim: int, pred_step: int, device: str, sample: bool,
-                 bf16: bool = False, heuristic: bool = False, temperature: float = 1.0, shield: str = "lacam",
-                 budget: SearchBudget = SearchBudget(), lacam_refine: int = 0, view: int | None = None) -> BatchPolicy:
-    """The trained model (``primalctl.models.policy.load_policy``; checkpoint None: the shipped one, ``heuristic``:
-    the one with heuristic channels) under ``shield``: 'pibt' or 'lacam' (its preferences, distance first:
-    ``DistanceGuided``; the search within ``budget``), or 'none' (its own first choice; refused moves stay, PRIMAL's
-    protocol)."""
-    path = _existing(checkpoint) if checkpoint is not None else None
+def model_policy(inference: Inference) -> BatchPolicy:
+    """The trained model of a resolved ``inference`` (``primalctl.models.policy.load_policy``; no checkpoint: the
+    shipped one) under its shield: 'pibt' or 'lacam' (its preferences, distance first: ``DistanceGuided``; the
+    search within the budget), or 'none' (its own first choice; refused moves stay, PRIMAL's protocol)."""
+    path = _existing(inference.checkpoint) if inference.checkpoint is not None else None
     load_policy = _models("policy").load_policy
     with _reading(path):
-        model = load_policy(path, dim=dim, pred_step=pred_step, device=device, sample=sample, bf16=bf16,
-                            heuristic=heuristic, temperature=temperature, view=view)
-    if shield == "none":
+        model = load_policy(path, dim=inference.dim, pred_step=inference.pred_step, device=inference.device,
+                            sample=inference.sample, bf16=inference.bf16, heuristic=inference.heuristic,
+                            temperature=inference.temperature, view=inference.view)
+    if inference.shield == "none":
         return model
-    return shielded(DistanceGuided(model), shield, budget, model.name, lacam_refine)
-
-
-POLICIES = {"model": model_policy, "pibt": pibt_policy, "shortest-path": shortest_path_policy}
-
-
-def policy_factory(kind: str, **kwargs: Any) -> PolicyFactory:
-    """The factory of ``--policy KIND`` (``model`` takes checkpoint, dim, pred_step, device, sample, bf16,
-    heuristic, temperature, shield, budget (a ``core.lacam.SearchBudget``), lacam_refine, view; ``pibt`` shield,
-    budget and lacam_refine; ``shortest-path`` nothing)."""
-    if kind not in POLICIES:
-        raise EvaluationError(f"policy {kind!r} is not one of {', '.join(POLICIES)}")
-    keys = {"model": None, "pibt": ("shield", "budget", "lacam_refine"), "shortest-path": ()}[kind]
-    return PolicyFactory(POLICIES[kind], kwargs if keys is None else {k: kwargs[k] for k in keys if k in kwargs})
+    return shielded(DistanceGuided(model), inference.shield, inference.budget, model.name, inference.lacam_refine)

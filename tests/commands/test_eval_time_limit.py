@@ -1,5 +1,5 @@
 """`primalctl eval --time-limit S`: seconds of LaCAM search per episode beside --lacam-nodes, in the policy's name
-and its journal fingerprint only when given."""
+and its journal fingerprint."""
 
 import json
 
@@ -9,8 +9,8 @@ from typer.testing import CliRunner
 from primalctl.cli import app
 from primalctl.core.pathsfile import count_episodes, read_episode
 from primalctl.evaluation.cells import generated_cell
+from primalctl.evaluation.inference import Inference
 from primalctl.evaluation.pipeline import EvalSpec, run_fingerprint
-from primalctl.evaluation.plan import policy_for_dim
 
 runner = CliRunner()
 WORLDS = ["--policy", "pibt", "--size", 10, "--density", 0.2, "--agents", 8, "--episodes", 3, "--seed", 3]
@@ -34,17 +34,19 @@ def test_a_time_limit_not_reached_gives_the_same_plans_and_shows_in_the_name(tmp
         np.testing.assert_array_equal(read_episode(paths[0], k).paths, read_episode(paths[1], k).paths)
 
 
-def test_the_time_limit_is_fingerprinted_only_when_given():
+def test_the_fingerprint_holds_the_budget_as_it_binds():
     cells = [generated_cell(2, 8, 0.1, 3, 1, seed=0)]
 
     def fingerprint(**options):
-        factory, policy = policy_for_dim("pibt", 2, None, 0, "cpu", **options)
-        return factory.fingerprint()["kwargs"], run_fingerprint(EvalSpec(factory, policy.name, cells))
+        inference = Inference(policy="pibt", **options).resolved()
+        return inference.fingerprint()["inference"], run_fingerprint(EvalSpec(inference, inference().name, cells))
 
     plain, plain_run = fingerprint()
-    assert plain == {"shield": "lacam", "lacam_nodes": 2000, "lacam_refine": 1000}  # as before --time-limit
+    assert {k: plain[k] for k in ("shield", "lacam_nodes", "time_limit", "lacam_refine")} == {
+        "shield": "lacam", "lacam_nodes": 2000, "time_limit": None, "lacam_refine": 1000}
     timed, timed_run = fingerprint(time_limit=1.5)
     assert timed == {**plain, "lacam_nodes": None, "time_limit": 1.5}  # the clock alone bounds the search
     assert timed_run != plain_run
     both, _ = fingerprint(time_limit=1.5, lacam_nodes=300)
     assert both == {**plain, "lacam_nodes": 300, "time_limit": 1.5}
+    assert fingerprint(lacam_nodes=2000)[1] == plain_run  # the default written out is the default

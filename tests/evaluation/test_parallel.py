@@ -5,13 +5,13 @@ import os
 import numpy as np
 
 from primalctl.evaluation.cells import generated_cell
+from primalctl.evaluation.inference import Inference
 from primalctl.evaluation.pipeline import EvalSpec, evaluate
-from primalctl.evaluation.policy import policy_factory
 
 
 def test_two_workers_equal_one():
     cells = [generated_cell(2, 10, 0.2, 6, 3, seed=2), generated_cell(2, 12, 0.1, 8, 2, seed=2)]
-    factory = policy_factory("shortest-path")
+    factory = Inference(policy="shortest-path").resolved()
     runs = [evaluate(EvalSpec(factory, "shortest-path", cells, workers=w, keep_paths=-1)) for w in (1, 2)]
     assert runs[0].rows()[0].keys() == runs[1].rows()[0].keys()
     for a, b in zip(runs[0].rows(), runs[1].rows(), strict=True):
@@ -35,8 +35,7 @@ def test_workers_share_the_cores_for_the_network_threads(monkeypatch):
 
 def test_two_workers_equal_one_with_a_sampled_model():
     cells = [generated_cell(2, 10, 0.2, 6, 3, seed=2)]
-    factory = policy_factory("model", checkpoint=None, dim=2, pred_step=0, device="cpu", sample=True,
-                             temperature=2.0)
+    factory = Inference(heuristic=False, sample=True, temperature=2.0, lacam_refine=0).resolved()
     runs = [evaluate(EvalSpec(factory, "model", cells, workers=w, keep_paths=-1)) for w in (1, 2)]
     for ra, rb in zip(runs[0].records, runs[1].records, strict=True):
         np.testing.assert_array_equal(ra.paths, rb.paths)

@@ -1,0 +1,140 @@
+"""What eval plans with, as one frozen, typed config: the policy and every option of its inference, each default
+written here once. ``Inference(...).resolved()`` checks the options together (one-line ``EvaluationError``s) and
+fills in the defaults; a resolved Inference is also the picklable factory worker processes build their policy
+from (``inference()``), and its canonical form, with the checkpoint's content hash, is what a resumed evaluation
+must match (``fingerprint``)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from primalctl.core.lacam import LACAM_NODES, SearchBudget
+from primalctl.evaluation.errors import EvaluationError
+
+POLICIES = ("model", "pibt", "shortest-path")
+DEFAULT_SHIELD = "lacam"  # for the model and PIBT (docs/results.md: why)
+LACAM_REFINE = 1000  # rounds of large neighbourhood search on a plan LaCAM found (docs/results.md: why)
+MAX_REFINE = 1_000_000
+
+
+@dataclass(frozen=True)
+class Inference:
+    """eval's policy and its inference options (None: the default, which ``resolved`` fills in).
+
+    ``policy``: 'model' (a trained network: ``checkpoint``, or the shipped model for ``dim``, ``pred_step``,
+    ``heuristic`` and ``view``), 'pibt' (shortest-path preferences under the shield) or 'shortest-path' (greedy
+    steps, no shield). ``shield``: 'lacam' for the model and PIBT, 'none' for shortest-path. ``sample``: on
+    under a shield (the network's draws break PIBT's ties at random, as PIBT's own order does), off without.
+    ``heuristic``: the shipped 2D model with heuristic channels, PRIMAL's observation in 3D (with a checkpoint:
+    whatever it observes). ``lacam_nodes`` and ``time_limit``: the LaCAM search's budget (configurations, and
+    seconds per episode: with ``time_limit`` alone the clock alone bounds it); ``lacam_refine``: rounds of
+    refinement on the plan it finds."""
+
+    policy: str = "model"
+    dim: int = 2
+    checkpoint: str | None = None
+    pred_step: int = 0
+    heuristic: bool | None = None
+    view: int | None = None
+    sample: bool | None = None
+    temperature: float = 1.0
+    bf16: bool = False
+    device: str = "cpu"
+    shield: str | None = None
+    lacam_nodes: int | None = None
+    time_limit: float | None = None
+    lacam_refine: int | None = None
+
+    @property
+    def budget(self) -> SearchBudget:
+        """The LaCAM search's budget: the default node budget where neither bound is given, none where only the
+        time limit is."""
+        if self.time_limit is None:
+            return SearchBudget() if self.lacam_nodes is None else SearchBudget(self.lacam_nodes)
+        return SearchBudget(self.lacam_nodes, self.time_limit)
+
+    def resolved(self) -> Inference:
+        """The options checked together and every default filled in, or a one-line error naming the option."""
+        for problem in self._problems():
+            raise EvaluationError(problem)
+        model = self.policy == "model"
+        shield = self.shield or ("none" if self.policy == "shortest-path" else DEFAULT_SHIELD)
+        sample = model and (shield != "none" if self.sample is None else self.sample)
+        if self.temperature != 1.0 and not sample:
+            raise EvaluationError(f"--temperature {self.temperature:g} scales sampled preferences; drop --greedy "
+                                  "(greedy ranks have no temperature)")
+        heuristic = model and (self.dim == 2 and self.checkpoint is None if self.heuristic is None else self.heuristic)
+        refine = (LACAM_REFINE if self.lacam_refine is None else self.lacam_refine) if shield == "lacam" else 0
+        return replace(self, shield=shield, sample=sample, heuristic=heuristic, lacam_refine=refine,
+                       checkpoint=None if self.checkpoint is None else str(self.checkpoint))
+
+    def _problems(self) -> list[str]:
+        from primalctl.core.shield import SHIELDS
+
+        if self.policy not in POLICIES:
+            return [f"--policy {self.policy!r} is not one of {', '.join(POLICIES)}"]
+        if self.pred_step < 0:
+            return [f"--pred-step {self.pred_step} must be 0 (PRIMAL) or more (PRIMALc)"]
+        model = self.policy == "model"
+        for flag, given in (("--checkpoint", self.checkpoint is not None), ("--heuristic", self.heuristic),
+                            ("--sample", self.sample), ("--temperature", self.temperature != 1.0),
+                            ("--view", self.view is not None)):
+            if not model and given:
+                return [f"{flag} is for --policy model, not {self.policy}"]
+        if self.view is not None and self.checkpoint is not None:
+            return ["--view picks a shipped model; a --checkpoint observes the view it was trained with: drop one "
+                    "of them"]
+        if self.view is not None and not (self.view >= 3 and self.view % 2 == 1):
+            return [f"--view {self.view} must be an odd side of at least 3 (the agent at its centre)"]
+        if not self.temperature > 0:
+            return [f"--temperature {self.temperature} must be above 0 (1: the policy's own probabilities)"]
+        if self.shield is not None and self.shield not in SHIELDS:
+            return [f"--shield {self.shield!r} is not one of {', '.join(SHIELDS)}"]
+        if self.policy == "shortest-path" and self.shield is not None:
+            return ["--policy shortest-path acts without a shield; --policy pibt is the same preferences under the "
+                    "shield"]
+        if self.policy == "pibt" and self.shield == "none":
+            return ["--policy pibt is shortest-path preferences under the shield; without one it is --policy "
+                    "shortest-path"]
+        shield = self.shield or ("none" if self.policy == "shortest-path" else DEFAULT_SHIELD)
+        return self._budget_problems(shield)
+
+    def _budget_problems(self, shield: str) -> list[str]:
+        for flag, value in (("--lacam-nodes", self.lacam_nodes), ("--time-limit", self.time_limit),
+                            ("--lacam-refine", self.lacam_refine)):
+            if value is not None and shield != "lacam":
+                what = "refines the plans" if flag == "--lacam-refine" else "sets the budget"
+                return [f"{flag} {what} of --shield lacam; add --shield lacam"]
+        if self.lacam_nodes is not None and self.lacam_nodes < 1:
+            return [f"--lacam-nodes {self.lacam_nodes} must be at least 1 (default {LACAM_NODES})"]
+        if self.time_limit is not None and not 0 < self.time_limit < math.inf:
+            return [f"--time-limit {self.time_limit:g} must be a number of seconds above 0 (leave it out: "
+                    "--lacam-nodes alone bounds the search)"]
+        if self.lacam_refine is not None and not 0 <= self.lacam_refine <= MAX_REFINE:
+            return [f"--lacam-refine {self.lacam_refine} must be between 0 (off) and {MAX_REFINE:,} rounds "
+                    f"(default {LACAM_REFINE})"]
+        return []
+
+    def __call__(self):
+        """The policy (``evaluation.policy.build_policy``), built in whichever process calls it."""
+        from primalctl.evaluation.policy import build_policy
+
+        return build_policy(self)
+
+    def fingerprint(self) -> dict:
+        """What decides this inference's actions: its options, the search budget as it binds, and for a model the
+        checkpoint's (or the shipped model's) content hash (``journal``: a resumed evaluation must be the same)."""
+        from primalctl.evaluation.journal import file_digest
+        from primalctl.shipped import shipped_model_path
+
+        options = dataclasses.asdict(self)
+        budget = self.budget
+        options["lacam_nodes"], options["time_limit"] = budget.nodes, budget.seconds
+        if self.policy == "model":
+            path = Path(self.checkpoint) if self.checkpoint is not None else shipped_model_path(
+                self.dim, self.pred_step, bool(self.heuristic), self.view)
+            options["checkpoint"] = file_digest(path) if path.is_file() else str(path)
+        return {"inference": options}

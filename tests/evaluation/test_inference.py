@@ -1,0 +1,57 @@
+"""eval's inference config: ``Inference.resolved`` fills in each default (written once, in
+``evaluation.inference``) and refuses a contradiction in one line; a resolved Inference is the factory and its
+fingerprint."""
+
+import pickle
+
+import pytest
+
+from primalctl.core.lacam import LACAM_NODES, SearchBudget
+from primalctl.evaluation.errors import EvaluationError
+from primalctl.evaluation.inference import DEFAULT_SHIELD, LACAM_REFINE, Inference
+
+
+def test_the_defaults_are_filled_in_once():
+    model = Inference().resolved()
+    assert (model.shield, model.sample, model.heuristic, model.lacam_refine) == (DEFAULT_SHIELD, True, True,
+                                                                                 LACAM_REFINE)
+    assert model.budget == SearchBudget(LACAM_NODES, None)
+    assert Inference(dim=3).resolved().heuristic is False  # 3D: PRIMAL's observation
+    unshielded = Inference(shield="none").resolved()
+    assert (unshielded.sample, unshielded.lacam_refine) == (False, 0)  # greedy, nothing to refine
+    path = Inference(policy="shortest-path").resolved()
+    assert (path.shield, path.sample, path.heuristic) == ("none", False, False)
+    assert Inference(shield="lacam", time_limit=2.0).resolved().budget == SearchBudget(None, 2.0)
+    assert model.resolved() == model  # resolving twice changes nothing
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"policy": "astar"}, "--policy 'astar' is not one of model, pibt, shortest-path"),
+    ({"policy": "pibt", "checkpoint": "x.pt"}, "--checkpoint is for --policy model, not pibt"),
+    ({"policy": "pibt", "shield": "none"}, "without one it is --policy shortest-path"),
+    ({"policy": "shortest-path", "shield": "pibt"}, "acts without a shield"),
+    ({"shield": "pibt", "lacam_nodes": 10}, "--lacam-nodes sets the budget of --shield lacam"),
+    ({"shield": "none", "lacam_refine": 5}, "--lacam-refine refines the plans of --shield lacam"),
+    ({"lacam_nodes": 0}, "--lacam-nodes 0 must be at least 1"),
+    ({"time_limit": float("inf")}, "--time-limit inf must be a number of seconds above 0"),
+    ({"lacam_refine": -1}, "--lacam-refine -1 must be between 0"),
+    ({"view": 4}, "--view 4 must be an odd side"),
+    ({"view": 11, "checkpoint": "x.pt"}, "drop one of them"),
+    ({"temperature": 0.0}, "--temperature 0.0 must be above 0"),
+    ({"shield": "none", "temperature": 2.0}, "drop --greedy"),
+    ({"pred_step": -1}, "--pred-step -1 must be 0"),
+    ({"shield": "wall"}, "--shield 'wall' is not one of"),
+])
+def test_a_contradiction_is_one_line(options, message):
+    with pytest.raises(EvaluationError, match=message.replace("(", r"\(").replace(")", r"\)")) as err:
+        Inference(**options).resolved()
+    assert "\n" not in str(err.value)
+
+
+def test_a_resolved_inference_is_a_picklable_factory_with_its_fingerprint():
+    pibt = Inference(policy="pibt", lacam_nodes=300).resolved()
+    assert pickle.loads(pickle.dumps(pibt)) == pibt
+    assert pibt().name.startswith("PIBT (shortest-path preferences), LaCAM")
+    shipped = Inference().resolved().fingerprint()["inference"]
+    assert len(shipped["checkpoint"]) == 64  # the shipped model's content hash, not its path
+    assert pibt.fingerprint() != Inference(policy="pibt").resolved().fingerprint()
