@@ -9,10 +9,9 @@ from __future__ import annotations
 import argparse
 import json
 
-from primalctl.bench.env_bench import run_env_bench
+from primalctl.bench.env_bench import BenchWorld, run_env_bench
 
-CONFIGS = [dict(dim=2, agents=1000, size=256, density=0.2), dict(dim=3, agents=1000, size=64, density=0.1),
-           dict(dim=2, agents=64, size=64, density=0.2)]
+CONFIGS = [BenchWorld(2, 1000, 256, 0.2), BenchWorld(3, 1000, 64, 0.1), BenchWorld(2, 64, 64, 0.2)]
 
 
 def main() -> None:
@@ -22,7 +21,7 @@ def main() -> None:
     p.add_argument("--steps", type=int, default=100)
     a = p.parse_args()
     for cfg in CONFIGS:
-        print(json.dumps(run_env_bench(**cfg, steps=a.steps, repeats=a.repeats, pogema_python=a.pogema_python)))
+        print(json.dumps(run_env_bench(cfg, steps=a.steps, repeats=a.repeats, pogema_python=a.pogema_python)))
 
 
 if __name__ == "__main__":

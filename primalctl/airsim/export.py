@@ -48,17 +48,18 @@ def export_airsim(
     paths: np.ndarray,
     out_dir: str | os.PathLike,
     *,
-    cell_size: float = 2.0,
-    origin: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    frame: GridFrame | None = None,
     velocity: float = 1.0,
-    altitude: float = 2.0,
     settings_version: float = 1.2,
     source: str = "",
     episode: int | None = None,
 ) -> ExportResult:
-    """Validate ``paths`` (T+1, N, dim) in ``world`` and write the AirSim folder ``out_dir``."""
+    """Validate ``paths`` (T+1, N, dim) in ``world`` and write the AirSim folder ``out_dir``; ``frame``: where the
+    grid lies in AirSim's world (None: ``GridFrame``'s defaults for the world's dimension)."""
+    frame = GridFrame(world.dim) if frame is None else frame
+    if frame.dim != world.dim:
+        raise ExportError(f"the grid frame is for {frame.dim}D, the world is {world.dim}D")
     report = check_paths(world, paths)
-    frame = GridFrame(world.dim, cell_size, tuple(origin), altitude)
     plan = build_plan(paths, frame, velocity=velocity, dims=world.shape, source=str(source), episode=episode)
     warnings = flight_warnings(world, paths)
     texts = {

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import platform
 import subprocess
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -56,10 +57,22 @@ def _pogema_run(agents: int, size: int, density: float, steps: int, repeats: int
     return pogema_peer.measure(**args)
 
 
-def run_env_bench(dim: int = 2, agents: int = 1000, size: int = 256, density: float = 0.2, steps: int = 100,
-                  repeats: int = 5, seed: int = 0, peers: bool = True,
+@dataclass(frozen=True)
+class BenchWorld:
+    """The random world a benchmark steps in: ``agents`` on a side-``size`` grid of ``dim`` dimensions at
+    obstacle ``density``, drawn from ``seed`` (its random actions too)."""
+
+    dim: int = 2
+    agents: int = 1000
+    size: int = 256
+    density: float = 0.2
+    seed: int = 0
+
+
+def run_env_bench(world: BenchWorld = BenchWorld(), steps: int = 100, repeats: int = 5, peers: bool = True,
                   pogema_python: str | None = None) -> dict[str, Any]:
     """Median agent-steps/s over ``repeats`` runs of ``steps`` steps; POGEMA beside it in 2D."""
+    dim, agents, size, density, seed = world.dim, world.agents, world.size, world.density, world.seed
     ours = _primalctl_run(dim, agents, size, density, steps, repeats, seed)
     result: dict[str, Any] = {
         "benchmark": "env", "dim": dim, "agents": agents, "size": size, "density": density, "steps": steps,

@@ -6,6 +6,7 @@ from __future__ import annotations
 import platform
 import statistics
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from tempfile import TemporaryDirectory
 from typing import Any
@@ -103,12 +104,28 @@ def run_train_bench(device: str = "cpu", updates: int = 3, quick: bool = False,
     return {"benchmark": "train", **_meta(dev), "matmul_gflops": matmul_gflops(dev), "cases": rows}
 
 
-def eval_case(dim: int, preset: str, pred: int, agents: int, size: int, density: float, steps: int,
-              device: torch.device, seed: int = 0, bf16: bool = False, heuristic: bool = False,
-              shield: bool = False, view: int | None = None) -> dict[str, Any]:
+@dataclass(frozen=True)
+class EvalCase:
+    """What ``bench eval`` times: a randomly initialised network (``preset``, PRIMALc's ``pred_step``, the
+    heuristic channels, the view side: None the config's default) at float32 or ``bf16``, under the PIBT shield
+    or not (``shield``)."""
+
+    dim: int
+    preset: str
+    pred_step: int
+    heuristic: bool = False
+    shield: bool = False
+    view: int | None = None
+    bf16: bool = False
+
+
+def eval_case(case: EvalCase, agents: int, size: int, density: float, steps: int, device: torch.device,
+              seed: int = 0) -> dict[str, Any]:
     """One whole environment step per timing: the network's preferences (or actions), the PIBT shield turning
-    them into moves when ``shield`` (timed on its own), and the environment's step with its observations. Every
-    agent is encoded in every step (the worst case; ``eval`` encodes only agents whose view changed)."""
+    them into moves when ``case.shield`` (timed on its own), and the environment's step with its observations.
+    Every agent is encoded in every step (the worst case; ``eval`` encodes only agents whose view changed)."""
+    dim, preset, pred, heuristic, shield, view, bf16 = (case.dim, case.preset, case.pred_step, case.heuristic,
+                                                        case.shield, case.view, case.bf16)
     cfg = load_config(TrainConfig, {"dim": dim, "pred_step": pred, "model": {"preset": preset},
                                     "world": {"heuristic": heuristic, **({"view_size": view} if view else {})}})
     net = build_network(spec_of(cfg), ModelConfig(preset))
@@ -168,7 +185,7 @@ def run_eval_bench(device: str = "cpu", agents: int = 1000, steps: int = 10, qui
     for dim, preset, pred, heuristic, shield, view in cases:
         size, density = (160, 0.0) if dim == 2 else (32, 0.1)
         for bf16 in (False, True) if bf16_ok else (False,):
-            rows.append(eval_case(dim, preset, pred, agents, size, density, steps, dev, bf16=bf16,
-                                  heuristic=heuristic, shield=shield, view=view))
+            rows.append(eval_case(EvalCase(dim, preset, pred, heuristic, shield, view, bf16), agents, size, density,
+                                  steps, dev))
     return {"benchmark": "eval", **_meta(dev), "cases": rows,
             "budget_ms": {"small_pred0": 50, "small_pred2": 150, "shield": 5}}

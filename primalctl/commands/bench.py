@@ -29,12 +29,12 @@ def bench_env(
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
 ) -> None:
     """Environment speed: agent-steps per second with random actions and full observations."""
-    from primalctl.bench.env_bench import run_env_bench
+    from primalctl.bench.env_bench import BenchWorld, run_env_bench
     from primalctl.config import load_config
     from primalctl.core.env_config import EnvConfig
 
     load_config(EnvConfig, {"dim": dim, "num_agents": agents, "size": size, "density": density})
-    result = run_env_bench(dim, agents, size, density, steps, repeats, seed, peers, pogema_python)
+    result = run_env_bench(BenchWorld(dim, agents, size, density, seed), steps, repeats, peers, pogema_python)
     if as_json:
         print_json(result)
         return

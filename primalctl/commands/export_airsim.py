@@ -70,14 +70,16 @@ def export_airsim(
     """
     from primalctl.airsim.dryrun import describe_plan
     from primalctl.airsim.export import export_airsim as export
+    from primalctl.airsim.transform import GridFrame
 
     if cell_size <= 0 or velocity <= 0:
         fail("--cell-size and --velocity must be positive")
     if settings_version not in (1.2, 2.0):
         fail(f"--settings-version {settings_version} is not supported: use 1.2 (AirSim) or 2.0 (Cosys-AirSim)")
     grid_world, paths, index = _load(source, world, episode)
-    result = export(grid_world, paths, out, cell_size=cell_size, origin=_origin(origin), velocity=velocity,
-                    altitude=altitude, settings_version=settings_version, source=str(source), episode=index)
+    frame = GridFrame(grid_world.dim, cell_size, _origin(origin), altitude)
+    result = export(grid_world, paths, out, frame=frame, velocity=velocity, settings_version=settings_version,
+                    source=str(source), episode=index)
     plan = result.plan
     console.print(f"exported {len(plan.drones)} drones, {plan.num_steps} steps "
                   f"({plan.num_steps * plan.step_duration:.0f} s of flight) to {result.out_dir}/")

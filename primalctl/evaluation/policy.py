@@ -199,11 +199,11 @@ def model_policy(inference: Inference) -> BatchPolicy:
     shipped one) under its shield: 'pibt' or 'lacam' (its preferences, distance first: ``DistanceGuided``; the
     search within the budget), or 'none' (its own first choice; refused moves stay, PRIMAL's protocol)."""
     path = _existing(inference.checkpoint) if inference.checkpoint is not None else None
-    load_policy = _models("policy").load_policy
+    models = _models("policy")
+    acting = models.Acting(sample=inference.sample, temperature=inference.temperature, bf16=inference.bf16)
     with _reading(path):
-        model = load_policy(path, dim=inference.dim, pred_step=inference.pred_step, device=inference.device,
-                            sample=inference.sample, bf16=inference.bf16, heuristic=inference.heuristic,
-                            temperature=inference.temperature, view=inference.view)
+        model = models.load_policy(path, dim=inference.dim, pred_step=inference.pred_step, device=inference.device,
+                                   heuristic=inference.heuristic, view=inference.view, acting=acting)
     if inference.shield == "none":
         return model
     return shielded(DistanceGuided(model), inference.shield, inference.budget, model.name, inference.lacam_refine)

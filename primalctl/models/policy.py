@@ -12,6 +12,7 @@ process). PRIMALc runs its prediction phase before every step (and every search 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -87,14 +88,21 @@ class ModelPolicy:
         self.state = memory
 
 
-def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto",
-                sample: bool = False, bf16: bool = False, heuristic: bool = False,
-                temperature: float = 1.0, view: int | None = None) -> ModelPolicy:
+@dataclass(frozen=True)
+class Acting:
+    """How a loaded model acts: greedy, or its preferences and actions ``sample``d at ``temperature`` (which scales
+    the logits); ``bf16`` runs the network under bfloat16 autocast (faster on CPUs with bf16 support and on GPUs)."""
+
+    sample: bool = False
+    temperature: float = 1.0
+    bf16: bool = False
+
+
+def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: str = "auto", heuristic: bool = False,
+                view: int | None = None, acting: Acting = Acting()) -> ModelPolicy:
     """The policy of a checkpoint (checked against dim and pred_step), or the shipped model (``heuristic``:
-    the one trained with heuristic channels); ``bf16`` runs the network under bfloat16 autocast (faster on
-    CPUs with bf16 support and on GPUs). With a checkpoint, ``heuristic`` insists that it observes them.
-    ``temperature`` scales the logits of sampled preferences and actions (``sample``); ``view`` picks the shipped
-    model of that view side (None: the default one)."""
+    the one trained with heuristic channels; ``view``: the one of that view side, None the default one), acting
+    as ``acting`` says. With a checkpoint, ``heuristic`` insists that it observes them."""
     if checkpoint is None:
         path = shipped_model_path(dim, pred_step, heuristic, view)
         if not path.is_file():
@@ -110,5 +118,5 @@ def load_policy(checkpoint: Path | None, *, dim: int, pred_step: int, device: st
     if heuristic and not net.spec.heuristic:
         raise CheckpointError(f"{path} was trained without heuristic channels (world.heuristic); "
                               "drop --heuristic, or give a checkpoint trained with them")
-    return ModelPolicy(net, cfg, pick_device(device), sample=sample, source=str(path), bf16=bf16,
-                       temperature=temperature)
+    return ModelPolicy(net, cfg, pick_device(device), sample=acting.sample, source=str(path), bf16=acting.bf16,
+                       temperature=acting.temperature)

@@ -6,6 +6,7 @@ import pytest
 
 from primalctl.airsim import ExportError, export_airsim, plan_from_dict
 from primalctl.airsim.dryrun import describe_plan
+from primalctl.airsim.transform import GridFrame
 from primalctl.errors import PrimalError
 from tests.airsim.scenes import head_on_2d, lanes_2d, lanes_3d
 
@@ -57,7 +58,7 @@ def test_waypoints_match_the_paths_step_for_step(tmp_path):
 
 def test_2d_paths_fly_at_the_altitude(tmp_path):
     world, paths = lanes_2d()
-    result = export_airsim(world, paths, tmp_path / "out", altitude=6.0, origin=(0.0, 0.0, 0.0))
+    result = export_airsim(world, paths, tmp_path / "out", frame=GridFrame(2, altitude=6.0, origin=(0.0, 0.0, 0.0)))
     assert all(
         np.allclose(d.world[:, 2], -6.0) and np.allclose(d.local[:, 2], -6.0) for d in result.plan.drones
     )
@@ -103,3 +104,10 @@ def test_stacked_starts_are_warned_about(tmp_path):
     result = export_airsim(world, paths, tmp_path / "out")
     assert any("Drone1, Drone2 spawn on the same ground spot" in w for w in result.warnings)
     assert "## Warnings" in (tmp_path / "out" / "README.md").read_text()
+
+
+def test_a_frame_of_another_dimension_is_refused(tmp_path):
+    world, paths = lanes_2d()
+    with pytest.raises(ExportError, match="the grid frame is for 3D, the world is 2D"):
+        export_airsim(world, paths, tmp_path / "out", frame=GridFrame(3))
+    assert not (tmp_path / "out").exists()

@@ -99,9 +99,9 @@ def test_eval_bench_times_the_heuristic_channels():
     # left them out would fail in the first forward pass instead of timing it
     import torch
 
-    from primalctl.bench.model_bench import eval_case
+    from primalctl.bench.model_bench import EvalCase, eval_case
 
-    row = eval_case(2, "small", 2, 12, 16, 0.1, 2, torch.device("cpu"), heuristic=True)
+    row = eval_case(EvalCase(2, "small", 2, heuristic=True), 12, 16, 0.1, 2, torch.device("cpu"))
     assert row["heuristic"] is True and row["pred_step"] == 2
     assert row["reset_ms"] > 0 and row["ms_per_step"] >= row["inference_ms"] > 0
 

@@ -317,10 +317,17 @@ class FakeModels:
     def observation_of(self, path):
         return self.spec
 
-    def load_policy(self, checkpoint, *, dim, pred_step, device, sample, bf16, heuristic, temperature, view=None):
+    @staticmethod
+    def Acting(sample, temperature, bf16):  # noqa: N802 (stands in for the class)
+        from types import SimpleNamespace
+
+        return SimpleNamespace(sample=sample, temperature=temperature, bf16=bf16)
+
+    def load_policy(self, checkpoint, *, dim, pred_step, device, heuristic, view=None, acting):
         from primalctl.core.shield import DistanceRanker
 
-        self.calls.append((checkpoint, dim, pred_step, device, sample, bf16, heuristic, temperature))
+        self.calls.append((checkpoint, dim, pred_step, device, acting.sample, acting.bf16, heuristic,
+                           acting.temperature))
         if self.fail:
             raise self.fail
         models = self
@@ -341,7 +348,7 @@ def install_fake(monkeypatch, fake):
     import types
 
     module = types.ModuleType("primalctl.models.policy")
-    module.load_policy = fake.load_policy
+    module.load_policy, module.Acting = fake.load_policy, fake.Acting
     checkpoint = types.ModuleType("primalctl.models.checkpoint")
     checkpoint.observation_of = fake.observation_of
     monkeypatch.setitem(sys.modules, "primalctl.models", types.ModuleType("primalctl.models"))

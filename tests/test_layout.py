@@ -1,5 +1,6 @@
-"""The package's modules import each other without a circle, counting imports inside functions too (those
-under ``if TYPE_CHECKING`` are for type checkers alone and do not run)."""
+"""The package's shape: its modules import each other without a circle, counting imports inside functions too
+(those under ``if TYPE_CHECKING`` are for type checkers alone and do not run), and no function outside the typer
+commands takes more than 8 parameters (more belong in a typed config)."""
 
 import ast
 from pathlib import Path
@@ -71,3 +72,25 @@ def test_no_import_circle():
     graph = import_graph()
     assert "primalctl.evaluation.runner" in graph["primalctl.evaluation.journal"]  # the graph sees the imports
     assert circles(graph) == []
+
+
+def parameter_counts() -> dict[str, int]:
+    """Parameters per function and method (``self`` and ``cls`` not counted), outside primalctl/commands/."""
+    counts = {}
+    for path in PACKAGE.rglob("*.py"):
+        if "commands" in path.relative_to(PACKAGE).parts:
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                a = node.args
+                names = [x.arg for x in (*a.posonlyargs, *a.args, *a.kwonlyargs)]
+                names += [x.arg for x in (a.vararg, a.kwarg) if x is not None]
+                counts[f"{path.relative_to(PACKAGE.parent)}:{node.name}"] = len(
+                    [n for n in names if n not in ("self", "cls")])
+    return counts
+
+
+def test_no_function_takes_more_than_eight_parameters():
+    counts = parameter_counts()
+    assert counts["primalctl/evaluation/plan.py:policy_for"] == 2  # the counter counts
+    assert {name: n for name, n in counts.items() if n > 8} == {}
