@@ -14,12 +14,11 @@ to the own goal, which with the shield is PIBT itself (``eval --policy pibt``).
 
 from __future__ import annotations
 
-import hashlib
-
 import numpy as np
 
 from primalctl import _native
 from primalctl.core.env import MAPFEnv
+from primalctl.core.world import world_hash
 
 SHIELDS = ("pibt", "lacam", "none")  # eval --shield: one step at a time, a LaCAM search, or none
 
@@ -66,13 +65,8 @@ def _scratch(env: MAPFEnv) -> np.ndarray:
 def episode_seed(seed: int, env: MAPFEnv) -> int:
     """A 63-bit seed for one episode's draws: ``seed`` mixed with the world (obstacles, starts, goals), so an
     episode draws the same whatever ran before it in the same process."""
-    world = env.world
-    h = hashlib.blake2b(np.int64(seed).tobytes(), digest_size=8)
-    for part, dtype in ((world.obstacles, np.bool_), (world.starts, np.int64), (world.goals, np.int64)):
-        a = np.ascontiguousarray(part, dtype=dtype)
-        h.update(str(a.shape).encode())
-        h.update(a.tobytes())
-    return int.from_bytes(h.digest(), "little") >> 1
+    digest = world_hash(env.world, np.int64(seed).tobytes(), digest_size=8).digest()
+    return int.from_bytes(digest, "little") >> 1
 
 
 def next_priority(priority: np.ndarray, base: np.ndarray, on_goal: np.ndarray) -> np.ndarray:

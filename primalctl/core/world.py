@@ -6,6 +6,7 @@ cell an agent stands on. Validation reports the first problem with the agent and
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -120,6 +121,18 @@ class World:
                 "draw goals from the start's connected region"
             )
         return self
+
+
+def world_hash(world: World, prefix: bytes = b"", digest_size: int = 32) -> hashlib.blake2b:
+    """The project's one hash of a world: blake2b over ``prefix``, then its obstacles (as bools), starts and goals
+    (as int64), each after its shape. What looks a world up (an expert's replay), keys an evaluation's journal
+    (``hexdigest``) and, with a seed as ``prefix``, seeds an episode's draws (``core.shield.episode_seed``)."""
+    h = hashlib.blake2b(prefix, digest_size=digest_size)
+    for part, dtype in ((world.obstacles, np.bool_), (world.starts, np.int64), (world.goals, np.int64)):
+        a = np.ascontiguousarray(part, dtype=dtype)
+        h.update(str(a.shape).encode())
+        h.update(a.tobytes())
+    return h
 
 
 def _check_inside(obstacles: np.ndarray, cells: np.ndarray, name: str) -> None:

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from primalctl.core.npzfile import save_npz_atomic
-from primalctl.core.world import World
+from primalctl.core.world import World, world_hash
 from primalctl.evaluation.metrics import EpisodeMetrics
 from primalctl.evaluation.runner import EpisodeRecord
 
@@ -63,10 +63,6 @@ def file_digest(path: Path) -> str:
     return h.hexdigest()
 
 
-def world_identity(world: World) -> list:
-    return [world.obstacles, world.starts, world.goals]
-
-
 class Journal:
     """The finished cells of one evaluation under ``out/.partial``; ``run`` is the fingerprint of what is
     shared by every cell (policy, prediction steps, baseline)."""
@@ -79,7 +75,7 @@ class Journal:
 
     def key(self, cell: dict, worlds: Sequence[World], keeps: Sequence[bool]) -> str:
         h = hashlib.sha256()
-        _feed(h, [SCHEMA, self._run, cell, [world_identity(w) for w in worlds], list(keeps)])
+        _feed(h, [SCHEMA, self._run, cell, [world_hash(w).hexdigest() for w in worlds], list(keeps)])
         key = h.hexdigest()[:32]
         self._keys.add(key)
         return key

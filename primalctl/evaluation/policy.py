@@ -13,7 +13,6 @@ its own policy.
 
 from __future__ import annotations
 
-import hashlib
 import importlib
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -29,7 +28,7 @@ from primalctl.core.env import MAPFEnv
 from primalctl.core.grid import action_deltas
 from primalctl.core.observation import ObservationSpec
 from primalctl.core.shield import DistanceRanker
-from primalctl.core.world import World
+from primalctl.core.world import World, world_hash
 from primalctl.errors import PrimalError
 from primalctl.evaluation.errors import EvaluationError
 from primalctl.evaluation.shielded import DistanceGuided, shielded
@@ -68,12 +67,8 @@ class ShortestPathBaseline:
 
 
 def world_key(world: World) -> str:
-    """A fingerprint of a world's obstacles, starts and goals (to look up its expert paths)."""
-    digest = hashlib.sha1()
-    for arr in (world.obstacles, world.starts, world.goals):
-        digest.update(str(arr.shape).encode())
-        digest.update(np.ascontiguousarray(arr).tobytes())
-    return digest.hexdigest()
+    """A fingerprint of a world's obstacles, starts and goals (to look up its expert paths): ``world_hash``."""
+    return world_hash(world).hexdigest()
 
 
 def moves_to_actions(here: np.ndarray, there: np.ndarray) -> np.ndarray:

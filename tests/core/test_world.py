@@ -145,3 +145,16 @@ def test_with_agents_validates_unless_the_caller_vouches_for_the_cells():
     # DAgger's labeller passes the environment's cells, which are sound by construction: no second check
     trusted = world.with_agents(np.array([[1, 1], [0, 1]]), world.goals, sound=True)
     assert trusted.validate() is trusted and trusted.padded() is world.padded()
+
+
+def test_world_hash_is_the_worlds_content():
+    from primalctl.core.world import world_hash
+
+    obstacles = np.zeros((4, 4), dtype=bool)
+    a = World(obstacles, np.array([[0, 0], [1, 1]]), np.array([[3, 3], [2, 2]]))
+    same = World(obstacles.copy(), np.array([[0, 0], [1, 1]]), np.array([[3, 3], [2, 2]]))
+    swapped = World(obstacles, np.array([[0, 0], [1, 1]]), np.array([[2, 2], [3, 3]]))
+    walled = World(obstacles | (np.arange(16).reshape(4, 4) == 5), a.starts, a.goals)
+    assert world_hash(a).hexdigest() == world_hash(same).hexdigest()
+    assert len({world_hash(w).hexdigest() for w in (a, swapped, walled)}) == 3
+    assert world_hash(a, b"seed 1").digest() != world_hash(a, b"seed 2").digest()
