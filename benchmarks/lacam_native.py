@@ -5,9 +5,9 @@
 
 Each world (generated as eval generates them, world k from default_rng((seed, k)); ``--dim 3`` for 3D) is searched
 as eval searches it (the PIBT policy's ranker, shield and node budget, ``--lacam-nodes``; the step limit as the
-horizon) by ``core.lacam.LacamSearch`` (the Python reference) and by ``core.lacam.lacam`` (the native loop), in turn,
-``--repeats`` times; the two plans must be identical. Prints per cell the median seconds of each and their ratio,
-then the median ratio over every world.
+horizon) by ``planning.lacam.LacamSearch`` (the Python reference) and by ``planning.lacam.lacam`` (the native
+loop), in turn, ``--repeats`` times; the two plans must be identical. Prints per cell the median seconds of each
+and their ratio, then the median ratio over every world.
 """
 
 from __future__ import annotations
@@ -19,9 +19,9 @@ import time
 import numpy as np
 
 from primalctl.core.env import MAPFEnv
-from primalctl.core.lacam import LacamSearch, SearchResult, lacam
 from primalctl.evaluation.inference import Inference
 from primalctl.evaluation.sources import WorldRequest, build_cells
+from primalctl.planning.lacam import LacamSearch, SearchResult, lacam
 
 
 def timed(policy, env: MAPFEnv, horizon: int, native: bool) -> tuple[SearchResult, float]:

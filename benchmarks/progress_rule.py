@@ -1,7 +1,7 @@
 """Which agents' preferences LaCAM re-orders distance first: every agent's (eval's rule), only the agent of highest
 priority (the least that keeps PIBT's progress guarantee), none (the network's own order), or those LaGAT's
 deadlock detection finds stuck (``deadlock``: the network's own order until an agent stands still among the same
-neighbours; ``core.lacam``).
+neighbours; ``planning.lacam``).
 
     python benchmarks/progress_rule.py --rule all top none deadlock --seed 5150 --episodes 10 \\
         --cell 10,0.3,32 --cell 20,0.3,64 [--checkpoint RUN/checkpoint.pt] [--greedy] --out rules.csv
@@ -22,13 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
-from primalctl.core import lacam as lacam_module
 from primalctl.core.env import MAPFEnv
 from primalctl.core.paths import costs
-from primalctl.core.shield import distance_first
 from primalctl.evaluation.inference import Inference
-from primalctl.evaluation.shielded import DistanceGuided
 from primalctl.evaluation.sources import WorldRequest, build_cells
+from primalctl.planning import lacam as lacam_module
+from primalctl.planning.shield import distance_first
+from primalctl.planning.shielded import DistanceGuided
 
 RULES = ("all", "top", "none", "deadlock")
 

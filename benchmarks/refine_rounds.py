@@ -1,4 +1,4 @@
-"""How much large neighbourhood search (``core.lacam.refine``) buys on LaCAM's plans, per budget of rounds.
+"""How much large neighbourhood search (``planning.lacam.refine``) buys on LaCAM's plans, per budget of rounds.
 
     python benchmarks/refine_rounds.py --rounds 0 250 500 1000 2000 4000 --seed 5150 --episodes 5 \\
         --cell 20,0.3,64 --cell 40,0.2,128 --map MAPS/warehouse-10-20-10-2-1.map:100 --out refine.csv
@@ -21,12 +21,12 @@ import time
 from pathlib import Path
 
 from primalctl.core.env import MAPFEnv
-from primalctl.core.lacam import lacam, refine
 from primalctl.core.paths import costs
-from primalctl.core.shield import episode_seed
 from primalctl.evaluation.inference import Inference
 from primalctl.evaluation.metrics import lower_bounds
 from primalctl.evaluation.sources import WorldRequest, build_cells
+from primalctl.planning.lacam import lacam, refine
+from primalctl.planning.shield import episode_seed
 
 
 def sources(args: argparse.Namespace) -> list[tuple[str, list]]:

@@ -19,13 +19,13 @@ from primalctl import __version__
 from primalctl.config import load_config
 from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
-from primalctl.core.shield import PibtShield
-from primalctl.evaluation.shielded import DistanceGuided
 from primalctl.models.checkpoint import spec_of
 from primalctl.models.config import ModelConfig, TrainConfig
 from primalctl.models.network import PrimalNet, build_network, count_parameters
 from primalctl.models.policy import ModelPolicy
 from primalctl.models.trainer import Trainer, pick_device
+from primalctl.planning.shield import PibtShield
+from primalctl.planning.shielded import DistanceGuided
 
 TRAIN_CASES = [(dim, preset, pred) for dim in (2, 3) for preset in ("small", "paper") for pred in (0, 2)]
 

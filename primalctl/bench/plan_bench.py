@@ -9,10 +9,10 @@ import time
 from typing import Any
 
 from primalctl.core.env import MAPFEnv
-from primalctl.core.lacam import LACAM_NODES, SearchBudget, lacam, refine
-from primalctl.core.shield import DistanceRanker, PibtShield, episode_seed
 from primalctl.evaluation.inference import LACAM_REFINE
 from primalctl.evaluation.sources import WorldRequest, build_cells
+from primalctl.planning.lacam import LACAM_NODES, SearchBudget, lacam, refine
+from primalctl.planning.shield import DistanceRanker, PibtShield, episode_seed
 
 
 def plan_case(agents: int, episodes: int, seed: int, rounds: int = LACAM_REFINE) -> dict[str, Any]:

@@ -192,7 +192,7 @@ class MAPFEnv(gym.Env):
 
     def place(self, cells: np.ndarray, observe: bool = True) -> None:
         """Move every agent to the flat padded ``cells`` (N,) at once, outside the dynamics (no step, no reward),
-        and observe there (unless ``observe`` is False): how a search looks at configurations (``core.lacam``)."""
+        and observe there (unless ``observe`` is False): how a search looks at configurations (``planning.lacam``)."""
         cells = np.asarray(cells, dtype=np.int64)
         if cells.shape != self.occ.cells.shape or len(np.unique(cells)) != len(cells):
             raise ValueError("place() takes one distinct cell per agent")

@@ -126,7 +126,7 @@ class World:
 def world_hash(world: World, prefix: bytes = b"", digest_size: int = 32) -> hashlib.blake2b:
     """The project's one hash of a world: blake2b over ``prefix``, then its obstacles (as bools), starts and goals
     (as int64), each after its shape. What looks a world up (an expert's replay), keys an evaluation's journal
-    (``hexdigest``) and, with a seed as ``prefix``, seeds an episode's draws (``core.shield.episode_seed``)."""
+    (``hexdigest``) and, with a seed as ``prefix``, seeds an episode's draws (``planning.shield.episode_seed``)."""
     h = hashlib.blake2b(prefix, digest_size=digest_size)
     for part, dtype in ((world.obstacles, np.bool_), (world.starts, np.int64), (world.goals, np.int64)):
         a = np.ascontiguousarray(part, dtype=dtype)

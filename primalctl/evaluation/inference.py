@@ -11,8 +11,8 @@ import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from primalctl.core.lacam import LACAM_NODES, SearchBudget
 from primalctl.evaluation.errors import EvaluationError
+from primalctl.planning.lacam import LACAM_NODES, SearchBudget
 
 POLICIES = ("model", "pibt", "shortest-path")
 DEFAULT_SHIELD = "lacam"  # for the model and PIBT (docs/results.md: why)
@@ -72,7 +72,7 @@ class Inference:
                        checkpoint=None if self.checkpoint is None else str(self.checkpoint))
 
     def _problems(self) -> list[str]:
-        from primalctl.core.shield import SHIELDS
+        from primalctl.planning.shield import SHIELDS
 
         if self.policy not in POLICIES:
             return [f"--policy {self.policy!r} is not one of {', '.join(POLICIES)}"]

@@ -27,11 +27,11 @@ from primalctl.core.baselines import ShortestPathPolicy
 from primalctl.core.env import MAPFEnv
 from primalctl.core.grid import action_deltas
 from primalctl.core.observation import ObservationSpec
-from primalctl.core.shield import DistanceRanker
 from primalctl.core.world import World, world_hash
 from primalctl.errors import PrimalError
 from primalctl.evaluation.errors import EvaluationError
-from primalctl.evaluation.shielded import DistanceGuided, shielded
+from primalctl.planning.shield import DistanceRanker
+from primalctl.planning.shielded import DistanceGuided, shielded
 
 if TYPE_CHECKING:
     from primalctl.evaluation.inference import Inference

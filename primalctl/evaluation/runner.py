@@ -16,9 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from primalctl.core.env import MAPFEnv
-from primalctl.core.shield import replace_invalid
 from primalctl.core.world import World
 from primalctl.evaluation.policy import BatchPolicy
+from primalctl.planning.shield import replace_invalid
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,8 @@
 
 Crowded worlds (large teams, dense obstacles) are exactly where a learned policy has the most to learn and where
 ODrM*'s joint search times out. There a complete, suboptimal search still finds plans: LaCAM over PIBT's
-configurations (``core.lacam``), its sum of costs then lowered by large neighbourhood search (``core.lacam.refine``).
+configurations (``planning.lacam``), its sum of costs then lowered by large neighbourhood search
+(``planning.lacam.refine``).
 MAPF-GPT (Andreychuk et al., 2024) trains its policy on LaCAM's solutions in the same way. Every plan is valid
 under the project's collision model by construction (the shield generates every step; the refinement replans
 under the same model); the dataset records which planner made each one (docs/dataset.md).
@@ -13,11 +14,11 @@ from __future__ import annotations
 import time
 
 from primalctl.core.env import MAPFEnv
-from primalctl.core.lacam import lacam, refine
 from primalctl.core.paths import costs
-from primalctl.core.shield import DistanceRanker, PibtShield
 from primalctl.core.world import World
 from primalctl.expert.solution import Solution
+from primalctl.planning.lacam import lacam, refine
+from primalctl.planning.shield import DistanceRanker, PibtShield
 
 FALLBACKS = ("none", "lacam")
 LACAM_PLANNER = "lacam+lns (PIBT preferences)"

@@ -2,7 +2,7 @@
 
 ``load_policy`` loads a ``train`` checkpoint, or the shipped model for the requested dimension and pred_step.
 ``ModelPolicy`` ranks every agent's actions (``preferences``: by probability, or with ``sample`` in an order drawn
-from the policy at a ``temperature``), which the collision shield turns into moves (``core.shield``,
+from the policy at a ``temperature``), which the collision shield turns into moves (``planning.shield``,
 ``evaluation.policy.Shielded``); ``act`` is the unshielded protocol of PRIMAL (each agent's own first choice,
 greedy or sampled, over all actions: an invalid choice is the evaluation's to count and replace). Sampled draws come
 from a random stream that each episode seeds from the policy's ``seed`` and its world, so that an episode's draws do
@@ -20,7 +20,6 @@ import torch
 
 from primalctl.core.env import MAPFEnv
 from primalctl.core.observation import ObservationSpec
-from primalctl.core.shield import episode_seed
 from primalctl.errors import ConfigError
 from primalctl.models.actor import TeamActor
 from primalctl.models.checkpoint import CheckpointError, network_from, read_checkpoint
@@ -28,6 +27,7 @@ from primalctl.models.config import TrainConfig
 from primalctl.models.network import PrimalNet
 from primalctl.models.prediction import rank_actions
 from primalctl.models.trainer import pick_device
+from primalctl.planning.shield import episode_seed
 from primalctl.shipped import shipped_model_path
 
 
@@ -80,7 +80,7 @@ class ModelPolicy:
         return ranks.cpu().numpy()
 
     def memory(self):
-        """The recurrent state now (a search keeps it per configuration, ``core.lacam``)."""
+        """The recurrent state now (a search keeps it per configuration, ``planning.lacam``)."""
         return self.state
 
     def recall(self, memory) -> None:

@@ -18,7 +18,6 @@ import torch
 
 from primalctl.config import to_dict
 from primalctl.core.env import MAPFEnv
-from primalctl.core.shield import PibtShield, distance_first, move_distances, replace_invalid
 from primalctl.core.world import step_limit
 from primalctl.expert import solve_world
 from primalctl.expert.fallback import lacam_solution
@@ -26,6 +25,7 @@ from primalctl.models.actor import State, TeamActor
 from primalctl.models.config import TrainConfig
 from primalctl.models.prediction import rank_actions, select_actions, to_tensors
 from primalctl.models.worlds import WorldSource, paths_to_actions
+from primalctl.planning.shield import PibtShield, distance_first, move_distances, replace_invalid
 
 
 @dataclass
@@ -138,7 +138,7 @@ def teaching_ranks(env: MAPFEnv, labels: np.ndarray, within_distance: bool = Fal
     label first, then its other moves by the distance of their target cell to its goal, nearest first (ties by
     action index), then -1 for moves into walls or cells cut off from the goal, which the ranking leaves out.
     ``within_distance`` (``il_loss: listwise_distance``): every move by that distance, the label first among the
-    moves as near as its own: the order the shield acts on (``core.shield.distance_first``)."""
+    moves as near as its own: the order the shield acts on (``planning.shield.distance_first``)."""
     d = move_distances(env)
     rows = np.arange(len(labels))
     # the label first overall, or first within its distance class (distances are whole numbers)

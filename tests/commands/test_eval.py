@@ -324,7 +324,7 @@ class FakeModels:
         return SimpleNamespace(sample=sample, temperature=temperature, bf16=bf16)
 
     def load_policy(self, checkpoint, *, dim, pred_step, device, heuristic, view=None, acting):
-        from primalctl.core.shield import DistanceRanker
+        from primalctl.planning.shield import DistanceRanker
 
         self.calls.append((checkpoint, dim, pred_step, device, acting.sample, acting.bf16, heuristic,
                            acting.temperature))

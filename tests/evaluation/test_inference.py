@@ -6,9 +6,9 @@ import pickle
 
 import pytest
 
-from primalctl.core.lacam import LACAM_NODES, SearchBudget
 from primalctl.evaluation.errors import EvaluationError
 from primalctl.evaluation.inference import DEFAULT_SHIELD, LACAM_REFINE, Inference
+from primalctl.planning.lacam import LACAM_NODES, SearchBudget
 
 
 def test_the_defaults_are_filled_in_once():

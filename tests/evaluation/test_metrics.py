@@ -5,11 +5,11 @@ import pytest
 
 from primalctl.core.generators import random_world
 from primalctl.core.paths import costs
-from primalctl.core.shield import replace_invalid
 from primalctl.core.world import World
 from primalctl.evaluation.metrics import EpisodeMetrics, aggregate, episode_metrics, lower_bounds, ratio
 from primalctl.evaluation.policy import ExpertReplay, ShortestPathBaseline, world_key
 from primalctl.evaluation.runner import run_episode
+from primalctl.planning.shield import replace_invalid
 
 
 def corridor_world():

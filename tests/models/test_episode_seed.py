@@ -5,12 +5,12 @@ import numpy as np
 import torch
 
 from primalctl.core.env import MAPFEnv
-from primalctl.core.shield import episode_seed
 from primalctl.evaluation.cells import generated_cell
 from primalctl.evaluation.runner import run_episode
 from primalctl.models.config import ModelConfig, TrainConfig
 from primalctl.models.network import build_network
 from primalctl.models.policy import ModelPolicy
+from primalctl.planning.shield import episode_seed
 
 
 def _uniform_policy(world, seed=0):

@@ -9,12 +9,12 @@ import torch
 
 from primalctl.config import load_config
 from primalctl.core.env import MAPFEnv
-from primalctl.core.shield import distance_first, move_distances
 from primalctl.errors import ConfigError
 from primalctl.models.config import TrainConfig
 from primalctl.models.losses import listwise_nll, make_batch
 from primalctl.models.rollout import teaching_ranks
 from primalctl.models.trainer import Trainer
+from primalctl.planning.shield import distance_first, move_distances
 
 from .test_training import TINY
 

@@ -294,9 +294,9 @@ def test_dagger_labels_a_crowd_the_expert_cannot_plan_with_lacams_first_plan(mon
     import primalctl.models.rollout as rollout
     from primalctl.core.env import MAPFEnv
     from primalctl.core.generators import random_world
-    from primalctl.core.shield import replace_invalid
     from primalctl.models.rollout import ExpertLabeller, lacam_plan
     from primalctl.models.worlds import paths_to_actions
+    from primalctl.planning.shield import replace_invalid
 
     monkeypatch.setattr(rollout, "sorted_plan", lambda *args: None)  # ODrM* "runs out of time" every time
     world = random_world(np.random.default_rng(1), 2, 20, 0.3, 64)

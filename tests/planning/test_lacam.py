@@ -1,21 +1,22 @@
-"""LaCAM over the collision shield (core.lacam): complete where PIBT is not, plans valid under the collision model."""
+"""LaCAM over the collision shield (planning.lacam): complete where PIBT is not, plans valid under the collision
+model."""
 
 import numpy as np
 import pytest
 
-from primalctl.core import lacam as lacam_module
 from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
-from primalctl.core.lacam import lacam
 from primalctl.core.paths import validate_paths
-from primalctl.core.shield import (
+from primalctl.core.world import World
+from primalctl.planning import lacam as lacam_module
+from primalctl.planning.lacam import lacam
+from primalctl.planning.shield import (
     DistanceRanker,
     PibtShield,
     constrained_actions,
     distance_first,
     distance_preferences,
 )
-from primalctl.core.world import World
 
 STAY, DOWN, UP, RIGHT, LEFT = range(5)
 

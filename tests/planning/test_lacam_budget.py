@@ -1,16 +1,16 @@
-"""LaCAM's search budget (core.lacam.SearchBudget): configurations, seconds of wall time, or both."""
+"""LaCAM's search budget (planning.lacam.SearchBudget): configurations, seconds of wall time, or both."""
 
 import time
 
 import numpy as np
 import pytest
-from lacam_worlds import room_and_a_swap  # tests/core/lacam_worlds.py
+from lacam_worlds import room_and_a_swap  # tests/planning/lacam_worlds.py
 
 from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
-from primalctl.core.lacam import LACAM_NODES, SearchBudget, lacam
-from primalctl.core.shield import DistanceRanker, PibtShield
 from primalctl.core.world import World
+from primalctl.planning.lacam import LACAM_NODES, SearchBudget, lacam
+from primalctl.planning.shield import DistanceRanker, PibtShield
 
 
 def search(world: World, budget):

@@ -10,9 +10,9 @@ import pytest
 from primalctl import _native
 from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
-from primalctl.core.lacam import lacam
 from primalctl.core.paths import validate_paths
-from primalctl.core.shield import DistanceRanker, PibtShield
+from primalctl.planning.lacam import lacam
+from primalctl.planning.shield import DistanceRanker, PibtShield
 
 # (dim, size, density, agents, k): improved, failed, sum of costs before -> after, steps, plan sha256[:16];
 # 300 rounds of 8 agents, seed 1234 + k, horizon 512

@@ -1,19 +1,19 @@
-"""LaCAM's native loop (src/native/lacam.cpp) against the Python reference (core.lacam.LacamSearch): the same plans,
+"""LaCAM's native loop (src/native/lacam.cpp) against the Python reference (planning.lacam.LacamSearch): the same plans,
 solved flags, node counts and draws from the ranker's generator, for shortest-path preferences."""
 
 import time
 
 import numpy as np
 import pytest
-from lacam_worlds import room_and_a_swap  # tests/core/lacam_worlds.py
+from lacam_worlds import room_and_a_swap  # tests/planning/lacam_worlds.py
 
-from primalctl.core import lacam as lacam_module
 from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
-from primalctl.core.lacam import SearchBudget, lacam, native_ranked
 from primalctl.core.paths import validate_paths
-from primalctl.core.shield import DistanceRanker, PibtShield
 from primalctl.core.world import World
+from primalctl.planning import lacam as lacam_module
+from primalctl.planning.lacam import SearchBudget, lacam, native_ranked
+from primalctl.planning.shield import DistanceRanker, PibtShield
 
 
 def started(world: World, seed: int = 0):

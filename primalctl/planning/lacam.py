@@ -14,7 +14,7 @@ MAPF-LNS, Li et al., IJCAI 2021, as Okumura's "Engineering LaCAM*", AAMAS 2024, 
 groups of agents replanned by space-time A* around the others, kept only when cheaper). Veerapaneni et al.
 (ICAPS 2024) plan with a learned policy in LaCAM in the same way ("full-horizon" planning).
 
-With shortest-path preferences (``core.shield.DistanceRanker``, ``eval --policy pibt``) and no deadlock detection
+With shortest-path preferences (``planning.shield.DistanceRanker``, ``eval --policy pibt``) and no deadlock detection
 the whole search runs in the native core (``src/native/lacam.cpp``), which draws the ranker's tie-breaks from its
 generator's state as the Python loop does and so returns the same plans; ``LacamSearch`` stays the reference, and
 searches with any other ranker (a network's) run in it.
@@ -35,7 +35,7 @@ import numpy as np
 
 from primalctl import _native
 from primalctl.core.env import MAPFEnv
-from primalctl.core.shield import DistanceRanker, PibtShield, constrained_actions, distance_first, next_priority
+from primalctl.planning.shield import DistanceRanker, PibtShield, constrained_actions, distance_first, next_priority
 
 DEADLOCK_DEPTH = 3  # configurations up the path a deadlock is looked for in (LaGAT's default)
 STEPS_PER_NODE = 10  # search steps allowed per configuration of the budget (most steps generate none)

@@ -1,4 +1,4 @@
-"""The collision shield (core.shield, src/native/shield.cpp): valid joint moves, PIBT's classic cases, errors."""
+"""The collision shield (planning.shield, src/native/shield.cpp): valid joint moves, PIBT's classic cases, errors."""
 
 import numpy as np
 import pytest
@@ -7,8 +7,8 @@ from hypothesis import strategies as st
 
 from primalctl.core.ascii import world_from_ascii
 from primalctl.core.env import MAPFEnv
-from primalctl.core.shield import PibtShield, distance_preferences, shield_actions
 from primalctl.core.world import World
+from primalctl.planning.shield import PibtShield, distance_preferences, shield_actions
 
 STAY, DOWN, UP, RIGHT, LEFT = range(5)
 

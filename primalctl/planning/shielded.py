@@ -1,9 +1,9 @@
 """Ranking policies and the mechanisms that turn their preferences into moves (docs/evaluation.md).
 
 A ``RankingPolicy`` gives every agent's actions in its order of preference. ``Shielded`` turns them into one
-collision-free joint move per step with the PIBT shield (``core.shield``); ``Searched`` plans a whole episode with
-LaCAM over the same shield (``core.lacam``); ``DistanceGuided`` re-orders a policy's ranks distance first, so that
-the policy breaks the ties of PIBT's shortest-path order; ``core.shield.DistanceRanker`` is PIBT's own order.
+collision-free joint move per step with the PIBT shield (``planning.shield``); ``Searched`` plans a whole episode with
+LaCAM over the same shield (``planning.lacam``); ``DistanceGuided`` re-orders a policy's ranks distance first, so that
+the policy breaks the ties of PIBT's shortest-path order; ``planning.shield.DistanceRanker`` is PIBT's own order.
 """
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from primalctl.core.env import MAPFEnv
-from primalctl.core.lacam import SearchBudget, lacam, refine
-from primalctl.core.shield import PibtShield, distance_first, episode_seed
+from primalctl.planning.lacam import SearchBudget, lacam, refine
+from primalctl.planning.shield import PibtShield, distance_first, episode_seed
 
 
 @runtime_checkable
@@ -31,7 +31,7 @@ class RankingPolicy(Protocol):
 
 
 class Shielded:
-    """A ranking policy whose preferences the PIBT collision shield turns into moves (``core.shield``).
+    """A ranking policy whose preferences the PIBT collision shield turns into moves (``planning.shield``).
 
     Its moves are valid under the collision model by construction and include following and pushing, which the
     observation's stricter valid-action mask forbids, so the runner does not replace any (``replace_invalid``).
@@ -55,9 +55,9 @@ class Shielded:
 
 
 class Searched:
-    """A ranking policy planning with LaCAM (``core.lacam``): at its first step of an episode it searches for a plan
+    """A ranking policy planning with LaCAM (``planning.lacam``): at its first step of an episode it searches for a plan
     that brings the whole team home within the step limit and ``budget`` (configurations, each ranked by the policy,
-    and seconds), refines a plan found with ``refine`` rounds of large neighbourhood search (``core.lacam.refine``,
+    and seconds), refines a plan found with ``refine`` rounds of large neighbourhood search (``planning.lacam.refine``,
     not bounded by the budget's seconds), then follows it (without a solution, its best partial plan, then it
     stays). The search's and the refinement's time count in the first step's time."""
 
@@ -95,7 +95,7 @@ class Searched:
 
 
 class DistanceGuided:
-    """A ranking policy's preferences re-ordered distance first (``core.shield.distance_first``): the policy
+    """A ranking policy's preferences re-ordered distance first (``planning.shield.distance_first``): the policy
     breaks the ties of PIBT's shortest-path order."""
 
     def __init__(self, ranker: RankingPolicy) -> None:

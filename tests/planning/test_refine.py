@@ -1,4 +1,4 @@
-"""Large neighbourhood search on LaCAM's plans (core.lacam.refine, src/native/refine.cpp): refined plans stay
+"""Large neighbourhood search on LaCAM's plans (planning.lacam.refine, src/native/refine.cpp): refined plans stay
 valid under the collision model and solved, never cost more, and are shorter where the first plan wastes steps."""
 
 import numpy as np
@@ -7,10 +7,10 @@ import pytest
 from primalctl import _native
 from primalctl.core.env import MAPFEnv
 from primalctl.core.generators import random_world
-from primalctl.core.lacam import SearchResult, lacam, refine
 from primalctl.core.paths import validate_paths
-from primalctl.core.shield import DistanceRanker, PibtShield
 from primalctl.core.world import World
+from primalctl.planning.lacam import SearchResult, lacam, refine
+from primalctl.planning.shield import DistanceRanker, PibtShield
 
 
 def started(world: World) -> MAPFEnv:
