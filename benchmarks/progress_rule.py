@@ -27,6 +27,7 @@ from primalctl.core.paths import costs
 from primalctl.evaluation.inference import Inference
 from primalctl.evaluation.sources import WorldRequest, build_cells
 from primalctl.planning import lacam as lacam_module
+from primalctl.planning.rules import progress_rule
 from primalctl.planning.shield import distance_first
 from primalctl.planning.shielded import DistanceGuided
 
@@ -37,7 +38,7 @@ class RuledSearch(lacam_module.LacamSearch):
     """LaCAM with the network's raw preferences, re-ordered distance first for the agents ``rule`` names."""
 
     def __init__(self, *args, rule: str, **kwargs) -> None:
-        super().__init__(*args, deadlock=rule == "deadlock", **kwargs)
+        super().__init__(*args, rules=[progress_rule("deadlock")] if rule == "deadlock" else (), **kwargs)
         self.rule = rule
 
     def node(self, cells, parent):

@@ -89,6 +89,9 @@ def eval_cmd(
     lacam_refine: Annotated[int | None, _opt("With --shield lacam: rounds of large neighbourhood search that shorten "
                                              "a plan found (each replans 8 agents around the others; 0: the first "
                                              "plan as found). \\[default: 1000]", INFERENCE)] = None,
+    progress_rule: Annotated[str | None, _opt("With --shield lacam: a rule the search applies to every configuration "
+                                              "it generates (primalctl/planning/rules/): 'deadlock', LaGAT's "
+                                              "deadlock detection. \\[default: none]", INFERENCE)] = None,
     sample: Annotated[bool | None, _opt("--sample draws each agent's preference order from the policy; --greedy "
                                         "ranks by probability. \\[default: --sample under a shield, --greedy "
                                         "with --shield none]", INFERENCE, "--sample/--greedy")] = None,
@@ -164,7 +167,7 @@ def eval_cmd(
     inference = Inference(policy=policy, checkpoint=None if checkpoint is None else str(checkpoint),
                           pred_step=model.pred_step, heuristic=model.heuristic, view=model.view, sample=sample,
                           temperature=temperature, bf16=bf16, device=device, shield=shield, lacam_nodes=lacam_nodes,
-                          time_limit=time_limit, lacam_refine=lacam_refine)
+                          time_limit=time_limit, lacam_refine=lacam_refine, progress_rule=progress_rule)
     factory, built = policy_for(inference, cells)  # the worlds' dimension; every option checked
     if note:
         console.print(note)

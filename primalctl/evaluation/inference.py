@@ -13,6 +13,7 @@ from pathlib import Path
 
 from primalctl.evaluation.errors import EvaluationError
 from primalctl.planning.lacam import LACAM_NODES, SearchBudget
+from primalctl.planning.rules import rule_names
 
 POLICIES = ("model", "pibt", "shortest-path")
 DEFAULT_SHIELD = "lacam"  # for the model and PIBT (docs/results.md: why)
@@ -31,7 +32,8 @@ class Inference:
     ``heuristic``: the shipped 2D model with heuristic channels, PRIMAL's observation in 3D (with a checkpoint:
     whatever it observes). ``lacam_nodes`` and ``time_limit``: the LaCAM search's budget (configurations, and
     seconds per episode: with ``time_limit`` alone the clock alone bounds it); ``lacam_refine``: rounds of
-    refinement on the plan it finds."""
+    refinement on the plan it finds; ``progress_rule``: a rule of ``planning.rules`` the search applies to every
+    configuration it generates (None: none)."""
 
     policy: str = "model"
     dim: int = 2
@@ -47,6 +49,7 @@ class Inference:
     lacam_nodes: int | None = None
     time_limit: float | None = None
     lacam_refine: int | None = None
+    progress_rule: str | None = None
 
     @property
     def budget(self) -> SearchBudget:
@@ -103,11 +106,15 @@ class Inference:
         return self._budget_problems(shield)
 
     def _budget_problems(self, shield: str) -> list[str]:
+        what = {"--lacam-nodes": "sets the budget", "--time-limit": "sets the budget",
+                "--lacam-refine": "refines the plans", "--progress-rule": "is a rule"}
         for flag, value in (("--lacam-nodes", self.lacam_nodes), ("--time-limit", self.time_limit),
-                            ("--lacam-refine", self.lacam_refine)):
+                            ("--lacam-refine", self.lacam_refine), ("--progress-rule", self.progress_rule)):
             if value is not None and shield != "lacam":
-                what = "refines the plans" if flag == "--lacam-refine" else "sets the budget"
-                return [f"{flag} {what} of --shield lacam; add --shield lacam"]
+                return [f"{flag} {what[flag]} of --shield lacam; add --shield lacam"]
+        if self.progress_rule is not None and self.progress_rule not in rule_names():
+            return [f"--progress-rule {self.progress_rule!r} is not one of {', '.join(rule_names())} "
+                    "(primalctl/planning/rules/)"]
         if self.lacam_nodes is not None and self.lacam_nodes < 1:
             return [f"--lacam-nodes {self.lacam_nodes} must be at least 1 (default {LACAM_NODES})"]
         if self.time_limit is not None and not 0 < self.time_limit < math.inf:

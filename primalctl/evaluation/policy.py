@@ -141,8 +141,7 @@ def build_policy(inference: Inference) -> BatchPolicy:
     if inference.policy == "model":
         return model_policy(inference)
     if inference.policy == "pibt":  # shortest-path preferences under the shield (LaCAM with them: 'lacam')
-        return shielded(DistanceRanker(), inference.shield, inference.budget, "PIBT (shortest-path preferences)",
-                        inference.lacam_refine)
+        return shielded(DistanceRanker(), inference, "PIBT (shortest-path preferences)")
     return ShortestPathBaseline()
 
 
@@ -201,4 +200,4 @@ def model_policy(inference: Inference) -> BatchPolicy:
                                    heuristic=inference.heuristic, view=inference.view, acting=acting)
     if inference.shield == "none":
         return model
-    return shielded(DistanceGuided(model), inference.shield, inference.budget, model.name, inference.lacam_refine)
+    return shielded(DistanceGuided(model), inference, model.name)

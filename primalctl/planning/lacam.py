@@ -14,10 +14,10 @@ MAPF-LNS, Li et al., IJCAI 2021, as Okumura's "Engineering LaCAM*", AAMAS 2024, 
 groups of agents replanned by space-time A* around the others, kept only when cheaper). Veerapaneni et al.
 (ICAPS 2024) plan with a learned policy in LaCAM in the same way ("full-horizon" planning).
 
-With shortest-path preferences (``planning.shield.DistanceRanker``, ``eval --policy pibt``) and no deadlock detection
-the whole search runs in the native core (``src/native/lacam.cpp``), which draws the ranker's tie-breaks from its
-generator's state as the Python loop does and so returns the same plans; ``LacamSearch`` stays the reference, and
-searches with any other ranker (a network's) run in it.
+With shortest-path preferences (``planning.shield.DistanceRanker``, ``eval --policy pibt``) and no progress rule
+(``planning.rules``) the whole search runs in the native core (``src/native/lacam.cpp``), which draws the ranker's
+tie-breaks from its generator's state as the Python loop does and so returns the same plans; ``LacamSearch`` stays
+the reference, and searches with any other ranker (a network's) or rule run in it.
 
 A ranking policy takes part through ``preferences(env, obs, info)`` and, when it has memory (a recurrent network),
 ``memory()`` / ``recall(memory)``: each node keeps the memory its policy had after seeing it, and its successors
@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import time
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -35,9 +36,9 @@ import numpy as np
 
 from primalctl import _native
 from primalctl.core.env import MAPFEnv
-from primalctl.planning.shield import DistanceRanker, PibtShield, constrained_actions, distance_first, next_priority
+from primalctl.planning.rules import ProgressRule
+from primalctl.planning.shield import DistanceRanker, PibtShield, constrained_actions, next_priority
 
-DEADLOCK_DEPTH = 3  # configurations up the path a deadlock is looked for in (LaGAT's default)
 STEPS_PER_NODE = 10  # search steps allowed per configuration of the budget (most steps generate none)
 LACAM_NODES = 2000  # configurations a search may generate unless its budget says otherwise (eval's --lacam-nodes)
 
@@ -66,7 +67,7 @@ class _Node:
     memory: Any
     order: np.ndarray = field(init=False)
     tree: deque = field(default_factory=lambda: deque([()]))  # constraints not tried yet: ((agent, cell), ...)
-    stuck: np.ndarray | None = None  # (N,) agents found deadlocked here, whose rows of prefs rank distance first
+    stuck: np.ndarray | None = None  # (N,) agents a progress rule found stuck here (``planning.rules.deadlock``)
 
     def __post_init__(self) -> None:
         self.order = np.argsort(-self.priority, kind="stable")
@@ -86,9 +87,10 @@ class LacamSearch:
     """One LaCAM search from where ``env``'s agents stand (see the module): the Python loop, the reference of the
     native one and the one network rankers use; public so that benchmarks may time it or change a rule of it."""
 
-    def __init__(self, env: MAPFEnv, ranker: Any, shield: PibtShield, max_depth: int, deadlock: bool = False) -> None:
+    def __init__(self, env: MAPFEnv, ranker: Any, shield: PibtShield, max_depth: int,
+                 rules: Sequence[ProgressRule] = ()) -> None:
         self.env, self.ranker, self.shield, self.max_depth = env, ranker, shield, max_depth
-        self.deadlock = deadlock
+        self.rules = tuple(rules)  # progress rules (``planning.rules``), applied to each new configuration
         self.goals = env.goal_cells
         self.offsets, self.blocked = env.grid.action_offsets(), env.grid.blocked.ravel()
         self.initial = ranker.memory() if hasattr(ranker, "memory") else None
@@ -131,32 +133,6 @@ class LacamSearch:
         self.env.occ.place(cells)
         return self.env.occ.occ.ravel()[cells[:, None] + self.offsets[None, :]]
 
-    def detect_deadlock(self, child: _Node, top: _Node) -> list[_Node]:
-        """LaGAT's deadlock detection (Jain et al., AAAI 2026): an agent off its goal that stands in ``child`` where
-        it stood in one of the ``DEADLOCK_DEPTH`` configurations above ``top`` on the path, with the same agents
-        around it, is stuck there; in that configuration it ranks its moves distance first from now on (PIBT's
-        order, which keeps PIBT's progress rule; the configurations below keep the policy's order), and the
-        configuration's successors are generated afresh, also where the re-ordering leaves its ranks as they
-        were. Returns the configurations whose stuck agents grew, nearest first, to be searched on from."""
-        grew, around, ancestor = [], None, top.parent
-        for _ in range(DEADLOCK_DEPTH):
-            if ancestor is None:
-                break
-            same = (child.cells == ancestor.cells) & (child.cells != self.goals)
-            if ancestor.stuck is not None:
-                same &= ~ancestor.stuck
-            if same.any():
-                around = self.neighbourhood(child.cells) if around is None else around
-                theirs = self.neighbourhood(ancestor.cells)  # the occupancy now stands at the ancestor
-                same[same] = (around[same] == theirs[same]).all(axis=1)
-            if same.any():
-                ancestor.prefs = np.where(same[:, None], distance_first(self.env, ancestor.prefs), ancestor.prefs)
-                ancestor.stuck = same if ancestor.stuck is None else ancestor.stuck | same
-                ancestor.tree = deque([()])
-                grew.append(ancestor)
-            ancestor = ancestor.parent
-        return grew
-
     def run(self, budget: SearchBudget) -> SearchResult:
         deadline = None if budget.seconds is None else time.perf_counter() + budget.seconds
         max_nodes = float("inf") if budget.nodes is None else budget.nodes
@@ -185,8 +161,8 @@ class LacamSearch:
             child = explored[cells.tobytes()] = self.node(cells, top)
             generated += 1
             stack.append(child)
-            if self.deadlock:  # search on from where stuck agents now rank otherwise, the farthest back first
-                stack.extend(self.detect_deadlock(child, top))
+            for rule in self.rules:  # search on from where a rule changed the search, the farthest back first
+                stack.extend(rule.after(self, child, top))
             if (cells == self.goals).sum() > (best.cells == self.goals).sum():
                 best = child
         self.env.place(start)
@@ -198,16 +174,16 @@ class LacamSearch:
 
 
 def lacam(env: MAPFEnv, ranker: Any, shield: PibtShield, budget: SearchBudget | int, max_depth: int,
-          deadlock: bool = False) -> SearchResult:
+          rules: Sequence[ProgressRule] = ()) -> SearchResult:
     """Search from where ``env``'s agents stand for a plan that brings every agent to its goal in at most
     ``max_depth`` steps, within ``budget`` (a ``SearchBudget``, or an int: that many configurations, no clock):
     each configuration is ranked by ``ranker``, each search step tries one successor with the shield; ``shield``
     (already reset on the episode) gives PIBT's starting priorities. Without a solution, returns the path to the
     configuration with the most agents on their goals. ``env`` stands at the start again afterwards."""
     budget = budget if isinstance(budget, SearchBudget) else SearchBudget(budget)
-    if native_ranked(ranker) and not deadlock:
+    if native_ranked(ranker) and not rules:
         return native_lacam(env, ranker, shield, budget, max_depth)
-    return LacamSearch(env, ranker, shield, max_depth, deadlock).run(budget)
+    return LacamSearch(env, ranker, shield, max_depth, rules).run(budget)
 
 
 def native_ranked(ranker: Any) -> bool:

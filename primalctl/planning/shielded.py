@@ -8,12 +8,14 @@ the policy breaks the ties of PIBT's shortest-path order; ``planning.shield.Dist
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+from collections.abc import Sequence
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
 from primalctl.core.env import MAPFEnv
 from primalctl.planning.lacam import SearchBudget, lacam, refine
+from primalctl.planning.rules import ProgressRule, progress_rule
 from primalctl.planning.shield import PibtShield, distance_first, episode_seed
 
 
@@ -64,9 +66,10 @@ class Searched:
     replace_invalid = False
 
     def __init__(self, ranker: RankingPolicy, budget: SearchBudget, refine: int = 0, seed: int = 0,
-                 name: str | None = None) -> None:
+                 name: str | None = None, rules: Sequence[ProgressRule] = ()) -> None:
         self.ranker = ranker
         self.budget = budget
+        self.rules = list(rules)  # progress rules of the search (``planning.rules``)
         self.refine = refine
         self.seed = seed
         self.shield = PibtShield(seed)
@@ -84,7 +87,7 @@ class Searched:
     def act(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
         if self.plan is None:
             horizon = env.config.max_steps - env.steps
-            found = lacam(env, self.ranker, self.shield, self.budget, horizon)
+            found = lacam(env, self.ranker, self.shield, self.budget, horizon, self.rules)
             found = refine(env, found, self.refine, episode_seed(self.seed + 2, env), horizon)
             self.plan, self.nodes, self._start = found.cells, found.nodes, env.steps
         t = env.steps - self._start
@@ -112,14 +115,15 @@ class DistanceGuided:
         return distance_first(env, self.ranker.preferences(env, obs, info))
 
 
-def shielded(ranker: RankingPolicy, shield: str, budget: SearchBudget, name: str | None = None,
-             lacam_refine: int = 0) -> Shielded | Searched:
-    """``ranker`` under ``shield``: 'pibt' (one step at a time) or 'lacam' (a search over whole plans within
-    ``budget``, refined with ``lacam_refine`` rounds of large neighbourhood search); a time limit shows in the name."""
-    if shield == "lacam":
+def shielded(ranker: RankingPolicy, inference: Any, name: str | None = None) -> Shielded | Searched:
+    """``ranker`` under a resolved ``evaluation.inference.Inference``'s shield: 'pibt' (one step at a time) or
+    'lacam' (a search over whole plans within its budget, with its progress rule, refined with its ``lacam_refine``
+    rounds of large neighbourhood search); a time limit and a rule show in the name."""
+    if inference.shield == "lacam":
+        budget, rounds, rule = inference.budget, inference.lacam_refine, inference.progress_rule
         clock = f" {budget.seconds:g} s" if budget.seconds is not None else ""
-        suffix = f", LaCAM{clock} + LNS {lacam_refine}" if lacam_refine else f", LaCAM{clock}"
-        return Searched(ranker, budget, lacam_refine, name=name and f"{name}{suffix}")
+        ruled = f" ({rule})" if rule else ""
+        suffix = f", LaCAM{clock}{ruled}" + (f" + LNS {rounds}" if rounds else "")
+        rules = [progress_rule(rule)] if rule else []
+        return Searched(ranker, budget, rounds, name=name and f"{name}{suffix}", rules=rules)
     return Shielded(ranker, name=name and f"{name}, PIBT shield")
-
-

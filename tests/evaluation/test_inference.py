@@ -55,3 +55,20 @@ def test_a_resolved_inference_is_a_picklable_factory_with_its_fingerprint():
     shipped = Inference().resolved().fingerprint()["inference"]
     assert len(shipped["checkpoint"]) == 64  # the shipped model's content hash, not its path
     assert pibt.fingerprint() != Inference(policy="pibt").resolved().fingerprint()
+
+
+def test_a_progress_rule_is_one_module_and_one_value():
+    """``planning.rules`` lists its modules; the deadlock rule runs in eval's search and shows in the name; a
+    name that is no module is refused with the list."""
+    from primalctl.planning.rules import rule_names
+
+    assert "deadlock" in rule_names()
+    ruled = Inference(policy="pibt", progress_rule="deadlock").resolved()
+    policy = ruled()
+    assert policy.name == "PIBT (shortest-path preferences), LaCAM (deadlock) + LNS 1000"
+    assert [type(r).__name__ for r in policy.rules] == ["Deadlock"]
+    assert ruled.fingerprint() != Inference(policy="pibt").resolved().fingerprint()
+    with pytest.raises(EvaluationError, match="--progress-rule 'dead' is not one of deadlock"):
+        Inference(progress_rule="dead").resolved()
+    with pytest.raises(EvaluationError, match="--progress-rule is a rule of --shield lacam"):
+        Inference(shield="pibt", progress_rule="deadlock").resolved()

@@ -10,6 +10,7 @@ from primalctl.core.paths import validate_paths
 from primalctl.core.world import World
 from primalctl.planning import lacam as lacam_module
 from primalctl.planning.lacam import lacam
+from primalctl.planning.rules import progress_rule
 from primalctl.planning.shield import (
     DistanceRanker,
     PibtShield,
@@ -153,7 +154,7 @@ def test_deadlock_detection_lets_stuck_agents_rank_distance_first():
             env = started(world)
             shield = PibtShield(0)
             shield.reset(env)
-            found = lacam(env, StayFirst(), shield, 1500, 256, deadlock=deadlock)
+            found = lacam(env, StayFirst(), shield, 1500, 256, rules=[progress_rule("deadlock")] if deadlock else ())
             assert found.solved is deadlock, (k, deadlock, found.nodes)
             report = validate_paths(world, env.grid.positions(found.cells), require_goals=found.solved)
             assert report.valid, str(report)
@@ -168,7 +169,8 @@ def test_deadlock_detection_looks_two_to_four_configurations_back_among_the_same
     env = started(world)
     shield = PibtShield(0)
     shield.reset(env)
-    search = lacam_module.LacamSearch(env, StayFirst(), shield, 256, deadlock=True)
+    rule = progress_rule("deadlock")
+    search = lacam_module.LacamSearch(env, StayFirst(), shield, 256, rules=[rule])
     path = [[[2, 2], [1, 2], [0, 3]], [[2, 2], [1, 1], [0, 4]], [[2, 1], [0, 1], [0, 4]], [[2, 2], [0, 1], [0, 4]]]
     nodes = []
     for positions in path:
@@ -178,7 +180,7 @@ def test_deadlock_detection_looks_two_to_four_configurations_back_among_the_same
     policy_prefs = c1.prefs.copy()
     env.occ.place(c1.cells)
     stuck_prefs = distance_first(env, policy_prefs)[0]
-    assert search.detect_deadlock(c3, c2) == [c1]
+    assert rule.after(search, c3, c2) == [c1]
     assert c1.stuck.tolist() == [True, False, False]
     assert list(c1.tree) == [()]  # its successors generated afresh, under the new ranks
     assert c0.stuck is None and c2.stuck is None
@@ -186,4 +188,4 @@ def test_deadlock_detection_looks_two_to_four_configurations_back_among_the_same
     np.testing.assert_array_equal(c1.prefs[0], stuck_prefs)
     np.testing.assert_array_equal(c1.prefs[1:], policy_prefs[1:])
     assert not (stuck_prefs == policy_prefs[0]).all()  # stay first is not distance first: the row did change
-    assert search.detect_deadlock(c3, c2) == []  # nothing new: nothing searched again
+    assert rule.after(search, c3, c2) == []  # nothing new: nothing searched again

@@ -13,6 +13,7 @@ from primalctl.core.paths import validate_paths
 from primalctl.core.world import World
 from primalctl.planning import lacam as lacam_module
 from primalctl.planning.lacam import SearchBudget, lacam, native_ranked
+from primalctl.planning.rules import progress_rule
 from primalctl.planning.shield import DistanceRanker, PibtShield
 
 
@@ -93,7 +94,7 @@ class Reranked(DistanceRanker):
     """A subclass may rank otherwise: the native loop does not stand in for it."""
 
 
-def test_lacam_takes_the_native_loop_only_for_shortest_path_preferences_without_deadlock_detection(monkeypatch):
+def test_lacam_takes_the_native_loop_only_for_shortest_path_preferences_without_a_progress_rule(monkeypatch):
     world = random_world(np.random.default_rng([2, 0]), 2, 8, 0.2, 12)
     assert native_ranked(DistanceRanker()) and not native_ranked(Reranked())
     calls = []
@@ -105,7 +106,8 @@ def test_lacam_takes_the_native_loop_only_for_shortest_path_preferences_without_
         env, _, shield = started(world)
         ranker = ranker_type()
         ranker.reset(env)
-        assert lacam(env, ranker, shield, 3000, 256, deadlock=deadlock).solved
+        rules = [progress_rule("deadlock")] if deadlock else ()
+        assert lacam(env, ranker, shield, 3000, 256, rules=rules).solved
         assert len(calls) == expected, (ranker_type.__name__, deadlock)
 
 
