@@ -48,8 +48,8 @@ class ModelChoice:
         dim = self.dim if self.dim is not None else (next(iter(dims)) if len(dims) == 1 else None)
         if not (self.shipped_default and unshielded and dim in UNSHIELDED_DEFAULTS):
             return self
-        pred_step, heuristic = UNSHIELDED_DEFAULTS[dim]
-        return replace(self, pred_step=pred_step, heuristic=heuristic, shipped_default=False)
+        pred_step, heuristic, view = UNSHIELDED_DEFAULTS[dim]
+        return replace(self, pred_step=pred_step, heuristic=heuristic, view=view, shipped_default=False)
 
 
 def model_choice(kind: str, checkpoint: Path | None, dim: int | None, pred_step: int | None,
