@@ -13,7 +13,7 @@
 namespace primalctl {
 namespace {
 
-// core.shield.distance_preferences: each agent's actions by the distance from their cell to its goal (inf for
+// planning.shield.distance_preferences: each agent's actions by the distance from their cell to its goal (inf for
 // walls and cut-off cells) plus half a uniform draw, nearest first. The draws come agent by agent, action by
 // action, as numpy fills an (n, actions) array; equal keys (walls) keep their action order.
 class DistanceRanker {
