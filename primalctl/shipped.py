@@ -22,7 +22,7 @@ def shipped_model_path(dim: int, pred_step: int, heuristic: bool = False, view: 
 # the shipped model eval runs under PRIMAL's own test (--shield none) when no model option is given, per
 # dimension: (pred_step, heuristic, view side: None the default one) of the best decentralised model on validation
 # worlds (docs/results.md, "PRIMAL's own test"); a dimension not listed uses the shielded default's model
-UNSHIELDED_DEFAULTS: dict[int, tuple[int, bool, int | None]] = {2: (2, True, None)}
+UNSHIELDED_DEFAULTS: dict[int, tuple[int, bool, int | None]] = {2: (2, True, None), 3: (2, True, 11)}
 
 
 RECIPES_DIR = Path(__file__).resolve().parent / "models" / "recipes"

@@ -66,13 +66,15 @@ def eval_cmd(
     dim: Annotated[int | None, _opt("World dimension: 2 or 3. \\[default: the checkpoint's, else 2; --data and "
                                     "--map worlds have their own]", WORLDS)] = None,
     pred_step: Annotated[int | None, _opt("PRIMALc prediction steps of the model (0: PRIMAL). \\[default: the "
-                                          "checkpoint's, else 0; 2 in 2D with --shield none]", POLICY)] = None,
+                                          "checkpoint's, else 0; 2 with --shield none]", POLICY)] = None,
     heuristic: Annotated[bool | None, _opt("The shipped model trained with heuristic channels (not in PRIMAL), or "
                                            "with --no-heuristic the one with PRIMAL's own observation. \\[default: "
-                                           "the checkpoint's, else heuristic in 2D, PRIMAL's observation in 3D]",
+                                           "the checkpoint's, else heuristic in 2D, PRIMAL's observation in 3D "
+                                           "(heuristic with --shield none)]",
                                            POLICY, "--heuristic/--no-heuristic")] = None,
     view: Annotated[int | None, _opt("The shipped model with this view side (3D: 7, or the paper's 11 with "
-                                     "--heuristic). \\[default: the checkpoint's, else 7 in 3D, 11 in 2D]",
+                                     "--heuristic). \\[default: the checkpoint's, else 7 in 3D (11 with --shield "
+                                     "none), 11 in 2D]",
                                      POLICY)] = None,
     shield: Annotated[str | None, _opt("How preferences become moves: 'pibt' (the collision shield, one step at a "
                                        "time), 'lacam' (a LaCAM search over whole plans with the same shield), or "
@@ -137,9 +139,9 @@ def eval_cmd(
     3D PRIMAL with PRIMAL's observation; --heuristic: the one with heuristic channels), its preferences sampled,
     under the LaCAM shield (docs/evaluation.md; figures in docs/results.md).
     `--shield none` is PRIMAL's own test protocol (greedy actions, applied one agent at a time in index order),
-    run in 2D by the shipped PRIMALc with heuristic channels (pred_step 2, goal distance capped at 1.5 view sides),
-    the best decentralised model on validation worlds, unless --pred-step, --heuristic, --view or --checkpoint
-    chooses another; `--policy pibt` is the shield without a network.
+    run by the shipped PRIMALc with heuristic channels (pred_step 2, goal distance capped at 1.5 view sides; in 3D
+    the 11^3 view), the best decentralised model on validation worlds, unless --pred-step, --heuristic, --view or
+    --checkpoint chooses another; `--policy pibt` is the shield without a network.
 
     Writes a table, DIR/results.json (a list of cells), results.csv, episodes.csv and plots (success.png,
     episode_length.png); PRIMAL's published success appears beside the cells it covers. Each finished cell is

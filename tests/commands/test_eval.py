@@ -460,7 +460,8 @@ def test_refinement_keeps_every_episode_s_success_and_never_raises_its_cost(tmp_
     ([], "PRIMALc + heuristic channels (primal-2d-pred2-heuristic.pt"),  # PRIMAL's test: the model chosen for it
     (["--pred-step", "0"], "(primal-2d-pred0-heuristic.pt"),  # an option chooses the model: the one it names
     (["--no-heuristic"], "(primal-2d-pred0.pt"),
-    (["--dim", "3", "--max-steps", "8"], "(primal-3d-pred0.pt"),  # no unshielded choice in 3D: the default's
+    (["--dim", "3", "--max-steps", "8"], "(primal-3d-pred2-heuristic-view11.pt"),  # 3D: the 11^3 PRIMALc
+    (["--dim", "3", "--max-steps", "8", "--pred-step", "0"], "(primal-3d-pred0.pt"),
 ])
 def test_primals_own_test_runs_the_shipped_model_chosen_for_it_unless_an_option_chooses(tmp_path, args, fragment):
     res = runner.invoke(app, ["eval", "--size", "5", "--agents", "2", "--episodes", "1", "--shield", "none",
@@ -470,8 +471,10 @@ def test_primals_own_test_runs_the_shipped_model_chosen_for_it_unless_an_option_
     assert fragment in policy, policy
 
 
-def test_the_shielded_default_keeps_its_own_model(tmp_path):
-    ok(runner.invoke(app, ["eval", "--size", "5", "--agents", "2", "--episodes", "1", "--lacam-refine", "0",
+@pytest.mark.parametrize("args, fragment", [([], "(primal-2d-pred0-heuristic.pt"),
+                                            (["--dim", "3"], "(primal-3d-pred0.pt")])
+def test_the_shielded_default_keeps_its_own_model(tmp_path, args, fragment):
+    ok(runner.invoke(app, ["eval", "--size", "5", "--agents", "2", "--episodes", "1", "--lacam-refine", "0", *args,
                            "--out", str(tmp_path / "e")]))
     policy = json.loads((tmp_path / "e" / "results.json").read_text())[0]["policy"]
-    assert "(primal-2d-pred0-heuristic.pt" in policy, policy
+    assert fragment in policy, policy
