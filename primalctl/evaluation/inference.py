@@ -59,12 +59,17 @@ class Inference:
             return SearchBudget() if self.lacam_nodes is None else SearchBudget(self.lacam_nodes)
         return SearchBudget(self.lacam_nodes, self.time_limit)
 
+    def _shield(self) -> str:
+        """The shield given, or the default one for the policy: none for shortest-path steps, else LaCAM."""
+        return self.shield or ("none" if self.policy == "shortest-path" else DEFAULT_SHIELD)
+
     def resolved(self) -> Inference:
         """The options checked together and every default filled in, or a one-line error naming the option."""
-        for problem in self._problems():
+        problem = self._problem()
+        if problem is not None:
             raise EvaluationError(problem)
         model = self.policy == "model"
-        shield = self.shield or ("none" if self.policy == "shortest-path" else DEFAULT_SHIELD)
+        shield = self._shield()
         sample = model and (shield != "none" if self.sample is None else self.sample)
         if self.temperature != 1.0 and not sample:
             raise EvaluationError(f"--temperature {self.temperature:g} scales sampled preferences; drop --greedy "
@@ -74,56 +79,55 @@ class Inference:
         return replace(self, shield=shield, sample=sample, heuristic=heuristic, lacam_refine=refine,
                        checkpoint=None if self.checkpoint is None else str(self.checkpoint))
 
-    def _problems(self) -> list[str]:
+    def _problem(self) -> str | None:
         from primalctl.planning.shield import SHIELDS
 
         if self.policy not in POLICIES:
-            return [f"--policy {self.policy!r} is not one of {', '.join(POLICIES)}"]
+            return f"--policy {self.policy!r} is not one of {', '.join(POLICIES)}"
         if self.pred_step < 0:
-            return [f"--pred-step {self.pred_step} must be 0 (PRIMAL) or more (PRIMALc)"]
+            return f"--pred-step {self.pred_step} must be 0 (PRIMAL) or more (PRIMALc)"
         model = self.policy == "model"
         for flag, given in (("--checkpoint", self.checkpoint is not None), ("--heuristic", self.heuristic),
                             ("--sample", self.sample), ("--temperature", self.temperature != 1.0),
                             ("--view", self.view is not None)):
             if not model and given:
-                return [f"{flag} is for --policy model, not {self.policy}"]
+                return f"{flag} is for --policy model, not {self.policy}"
         if self.view is not None and self.checkpoint is not None:
-            return ["--view picks a shipped model; a --checkpoint observes the view it was trained with: drop one "
-                    "of them"]
+            return ("--view picks a shipped model; a --checkpoint observes the view it was trained with: drop one "
+                     "of them")
         if self.view is not None and not (self.view >= 3 and self.view % 2 == 1):
-            return [f"--view {self.view} must be an odd side of at least 3 (the agent at its centre)"]
+            return f"--view {self.view} must be an odd side of at least 3 (the agent at its centre)"
         if not self.temperature > 0:
-            return [f"--temperature {self.temperature} must be above 0 (1: the policy's own probabilities)"]
+            return f"--temperature {self.temperature} must be above 0 (1: the policy's own probabilities)"
         if self.shield is not None and self.shield not in SHIELDS:
-            return [f"--shield {self.shield!r} is not one of {', '.join(SHIELDS)}"]
+            return f"--shield {self.shield!r} is not one of {', '.join(SHIELDS)}"
         if self.policy == "shortest-path" and self.shield is not None:
-            return ["--policy shortest-path acts without a shield; --policy pibt is the same preferences under the "
-                    "shield"]
+            return ("--policy shortest-path acts without a shield; --policy pibt is the same preferences under the "
+                     "shield")
         if self.policy == "pibt" and self.shield == "none":
-            return ["--policy pibt is shortest-path preferences under the shield; without one it is --policy "
-                    "shortest-path"]
-        shield = self.shield or ("none" if self.policy == "shortest-path" else DEFAULT_SHIELD)
-        return self._budget_problems(shield)
+            return ("--policy pibt is shortest-path preferences under the shield; without one it is --policy "
+                     "shortest-path")
+        return self._budget_problem(self._shield())
 
-    def _budget_problems(self, shield: str) -> list[str]:
+    def _budget_problem(self, shield: str) -> str | None:
         what = {"--lacam-nodes": "sets the budget", "--time-limit": "sets the budget",
                 "--lacam-refine": "refines the plans", "--progress-rule": "is a rule"}
         for flag, value in (("--lacam-nodes", self.lacam_nodes), ("--time-limit", self.time_limit),
                             ("--lacam-refine", self.lacam_refine), ("--progress-rule", self.progress_rule)):
             if value is not None and shield != "lacam":
-                return [f"{flag} {what[flag]} of --shield lacam; add --shield lacam"]
+                return f"{flag} {what[flag]} of --shield lacam; add --shield lacam"
         if self.progress_rule is not None and self.progress_rule not in rule_names():
-            return [f"--progress-rule {self.progress_rule!r} is not one of {', '.join(rule_names())} "
-                    "(primalctl/planning/rules/)"]
+            return (f"--progress-rule {self.progress_rule!r} is not one of {', '.join(rule_names())} "
+                     "(primalctl/planning/rules/)")
         if self.lacam_nodes is not None and self.lacam_nodes < 1:
-            return [f"--lacam-nodes {self.lacam_nodes} must be at least 1 (default {LACAM_NODES})"]
+            return f"--lacam-nodes {self.lacam_nodes} must be at least 1 (default {LACAM_NODES})"
         if self.time_limit is not None and not 0 < self.time_limit < math.inf:
-            return [f"--time-limit {self.time_limit:g} must be a number of seconds above 0 (leave it out: "
-                    "--lacam-nodes alone bounds the search)"]
+            return (f"--time-limit {self.time_limit:g} must be a number of seconds above 0 (leave it out: "
+                     "--lacam-nodes alone bounds the search)")
         if self.lacam_refine is not None and not 0 <= self.lacam_refine <= MAX_REFINE:
-            return [f"--lacam-refine {self.lacam_refine} must be between 0 (off) and {MAX_REFINE:,} rounds "
-                    f"(default {LACAM_REFINE})"]
-        return []
+            return (f"--lacam-refine {self.lacam_refine} must be between 0 (off) and {MAX_REFINE:,} rounds "
+                     f"(default {LACAM_REFINE})")
+        return None
 
     def __call__(self):
         """The policy (``evaluation.policy.build_policy``), built in whichever process calls it."""
