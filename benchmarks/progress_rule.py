@@ -70,7 +70,7 @@ def main() -> None:
                        lacam_nodes=args.lacam_nodes, lacam_refine=0,
                        heuristic=True if args.policy == "model" else None).resolved()()
     ranker = policy.ranker.ranker if isinstance(policy.ranker, DistanceGuided) else policy.ranker
-    trained = policy.env_kwargs() if hasattr(policy, "env_kwargs") else {}
+    trained = policy.observation.env_kwargs() if policy.observation is not None else {}
     rows = []
     for spec in args.cell:
         side, density, agents = spec.split(",")

@@ -60,7 +60,7 @@ def main() -> None:
         parser.error("no worlds: give --cell SIDE,DENSITY,AGENTS or --map MAP_FILE:AGENTS (either may repeat)")
     policy = Inference(policy=args.policy, dim=args.dim, shield="lacam", lacam_nodes=args.lacam_nodes,
                        lacam_refine=0).resolved()()
-    trained = policy.env_kwargs() if hasattr(policy, "env_kwargs") else {}
+    trained = policy.observation.env_kwargs() if policy.observation is not None else {}
     rows = []
     worlds = sources(args)
     for label, cw in worlds:

@@ -1,6 +1,7 @@
 """The package's shape: its modules import each other without a circle, counting imports inside functions too
 (those under ``if TYPE_CHECKING`` are for type checkers alone and do not run), and no function outside the typer
-commands takes more than 8 parameters (more belong in a typed config)."""
+commands takes more than 8 parameters (more belong in a typed config); no policy is asked by hasattr what it can
+do."""
 
 import ast
 from pathlib import Path
@@ -94,3 +95,23 @@ def test_no_function_takes_more_than_eight_parameters():
     counts = parameter_counts()
     assert counts["primalctl/evaluation/plan.py:policy_for"] == 2  # the counter counts
     assert {name: n for name, n in counts.items() if n > 8} == {}
+
+
+def capability_probes(root: Path = PACKAGE) -> list[str]:
+    """Where the planning, evaluation and models packages ask an object whether it has a member (``hasattr``, or
+    ``getattr`` with a default) instead of reading a member its interface declares (``planning.base``)."""
+    found = []
+    for package in ("planning", "evaluation", "models"):
+        for path in (root / package).rglob("*.py"):
+            for node in ast.walk(ast.parse(path.read_text())):
+                if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                        and (node.func.id == "hasattr" or (node.func.id == "getattr" and len(node.args) == 3))):
+                    found.append(f"{path.relative_to(root)}:{node.lineno}")
+    return found
+
+
+def test_policies_declare_their_capabilities(tmp_path):
+    (tmp_path / "planning").mkdir()
+    (tmp_path / "planning" / "probe.py").write_text("x = getattr(p, 'memory', None)\ny = getattr(p, 'name')\n")
+    assert capability_probes(tmp_path) == ["planning/probe.py:1"]  # the finder finds a probe, not a plain getattr
+    assert capability_probes() == []

@@ -132,7 +132,7 @@ def eval_case(case: EvalCase, agents: int, size: int, density: float, steps: int
     policy = ModelPolicy(net, cfg, device, bf16=bf16)
     ranker, guard = DistanceGuided(policy), PibtShield(seed)
     world = random_world(np.random.default_rng(seed), dim, size, density, agents)
-    env = MAPFEnv(world=world, copy_obs=False, max_steps=10**6, **policy.env_kwargs())  # what the network observes
+    env = MAPFEnv(world=world, copy_obs=False, max_steps=10**6, **policy.spec.env_kwargs())  # what the network observes
     t_reset = time.perf_counter()
     obs, info = env.reset(options={"world": world})
     if shield:

@@ -62,6 +62,11 @@ class ObservationSpec:
     def num_actions(self) -> int:
         return action_count(self.dim)
 
+    def env_kwargs(self) -> dict:
+        """The keywords of ``MAPFEnv`` that make an environment observe with this spec (its world gives ``dim``)."""
+        return {"view_size": self.view_size, "pred_steps": self.pred_steps, "heuristic": self.heuristic,
+                "neighbour_goals": self.neighbour_goals, "goal_clip": self.goal_clip}
+
     def to_dict(self) -> dict:
         out = {"dim": self.dim, "view_size": self.view_size, "pred_steps": self.pred_steps}
         if self.heuristic:  # absent means off: the specs written before heuristic channels existed
@@ -101,6 +106,35 @@ class Observer:
         _native.observe(grid.blocked, grid.pad, self.radius, occ.occ, goal_owner, occ.cells, goal_cells,
                         prev_cells, self.view, self.goal, self.valid, self.spec.neighbour_goals)
         self.spec.clip_goals(self.goal)
+
+    def mirror(self, occ: Occupancy, goal_owner: np.ndarray, goal_cells: np.ndarray, cells: np.ndarray,
+               goal_dist: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """PRIMALc's prediction observations (paper section 6): each agent standing at ``cells`` of its own mirror
+        world, where every other agent stands still at its real cell (``occ``) and its own real cell is empty once
+        it has left it; every prediction channel shows the neighbours standing still (the paper's initialisation);
+        the heuristic channels are seen from the mirror cells (``goal_dist``: (N, volume) distances, None
+        without heuristic channels). Returns the buffers (view, goal, valid), overwritten by the next call."""
+        grid, spec = occ.grid, self.spec
+        _native.observe(grid.blocked, grid.pad, self.radius, occ.occ, goal_owner, cells, goal_cells, None,
+                        self.view, self.goal, self.valid, spec.neighbour_goals)
+        spec.clip_goals(self.goal)
+        real = occ.cells
+        moved = np.flatnonzero(cells != real)
+        if moved.size:  # the agent's own real cell is empty in its mirror
+            delta = grid.positions(real[moved]) - grid.positions(cells[moved])
+            inside = (np.abs(delta) <= self.radius).all(axis=1)
+            side = 2 * self.radius + 1
+            flat = np.ravel_multi_index(tuple((delta[inside] + self.radius).T), (side,) * spec.dim)
+            agents_ch = self.view[:, 1].reshape(len(cells), -1)
+            agents_ch[moved[inside], flat] = 0
+            back = (cells[moved, None] + grid.action_offsets()[None, :]) == real[moved, None]
+            rows, acts = np.nonzero(back)
+            self.valid[moved[rows], acts] = 1
+        if spec.pred_steps:  # neighbours standing still in every prediction channel
+            self.view[:, BASE_CHANNELS:spec.heuristic_channel] = self.view[:, 1:2]
+        if goal_dist is not None:
+            self.heuristic(occ, cells, goal_dist)
+        return self.view, self.goal, self.valid
 
     def heuristic(self, occ: Occupancy, cells: np.ndarray, goal_dist: np.ndarray) -> None:
         """Fill the heuristic channels for agents standing at ``cells`` (goal_dist: (N, volume) distances)."""

@@ -1,6 +1,6 @@
 """Evaluation of team policies: episodes, metrics per cell, PRIMAL's test suite, the ODrM* baseline, reports.
 
-- ``policy``: the ``BatchPolicy`` protocol (whole-team actions) and two scripted policies;
+- ``policy``: two scripted ``BatchPolicy``s (``planning.base``: whole-team actions) and the policy factories;
 - ``runner`` / ``parallel``: one episode, and many episodes over worker processes;
 - ``metrics``: per-episode numbers and per-cell aggregates;
 - ``cells`` / ``suite``: which worlds are evaluated (one cell, a dataset, a map, PRIMAL's grid);

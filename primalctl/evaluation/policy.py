@@ -1,8 +1,8 @@
-"""Team policies for evaluation: the ``BatchPolicy`` protocol and two scripted policies.
+"""Team policies for evaluation: two scripted ``BatchPolicy``s and the factories that build policies in workers.
 
-A ``BatchPolicy`` acts for the whole team at once: ``reset(env)`` starts an episode on a ``MAPFEnv`` and
-``act(env, obs, info)`` returns an (N,) int array of actions. Greedy or sampled actions are the policy's
-business. The runner replaces actions that ``info["valid_actions"]`` forbids by stay and counts them
+A ``BatchPolicy`` (``planning.base``) acts for the whole team at once: ``reset(env)`` starts an episode on a
+``MAPFEnv`` and ``act(env, obs, info)`` returns an (N,) int array of actions. Greedy or sampled actions are the
+policy's business. The runner replaces actions that ``info["valid_actions"]`` forbids by stay and counts them
 (paper 5.2), unless the policy sets ``replace_invalid = False``: a scripted policy that plans under the
 collision model itself (``ExpertReplay``), whose "follow the agent ahead" moves the stricter mask forbids.
 
@@ -19,7 +19,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
-from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -30,6 +30,7 @@ from primalctl.core.observation import ObservationSpec
 from primalctl.core.world import World, world_hash
 from primalctl.errors import PrimalError
 from primalctl.evaluation.errors import EvaluationError
+from primalctl.planning.base import BatchPolicy
 from primalctl.planning.shield import DistanceRanker
 from primalctl.planning.shielded import DistanceGuided, shielded
 
@@ -37,20 +38,7 @@ if TYPE_CHECKING:
     from primalctl.evaluation.inference import Inference
 
 
-@runtime_checkable
-class BatchPolicy(Protocol):
-    """Actions for a whole team per call (optional attribute ``replace_invalid: bool``, default True)."""
-
-    name: str
-
-    def reset(self, env: MAPFEnv) -> None:
-        """Start a new episode on ``env`` (already reset on its world)."""
-
-    def act(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        """(N,) int actions for every agent, given the observation and info of the last step."""
-
-
-class ShortestPathBaseline:
+class ShortestPathBaseline(BatchPolicy):
     """Every agent steps greedily along its own shortest path (``core.baselines.ShortestPathPolicy``)."""
 
     name = "shortest-path"
@@ -83,7 +71,7 @@ def moves_to_actions(here: np.ndarray, there: np.ndarray) -> np.ndarray:
 
 
 @dataclass
-class ExpertReplay:
+class ExpertReplay(BatchPolicy):
     """Follows given joint paths (T+1, N, D) step by step, then stays: the expert as a policy.
 
     ``paths`` maps ``world_key(world)`` to that world's paths, so one replay serves many worlds.

@@ -62,15 +62,15 @@ class _Recorder:
 
 def run_episode(policy: BatchPolicy, world: World, max_steps: int, *, pred_steps: int = 0, view_size: int = 11,
                 keep_paths: bool = False, collision_system: str = "block_both") -> EpisodeRecord:
-    """Roll ``policy`` on ``world`` for at most ``max_steps`` steps; a policy with ``env_kwargs()`` (a trained
+    """Roll ``policy`` on ``world`` for at most ``max_steps`` steps; a policy with an ``observation`` spec (a trained
     network) sets every observation keyword it was trained with but ``pred_steps``, which the caller gives and
     ``policy.reset`` checks. ``collision_system``: see docs/collision-model.md."""
-    trained = policy.env_kwargs() if hasattr(policy, "env_kwargs") else {}
+    trained = policy.observation.env_kwargs() if policy.observation is not None else {}
     observation = {"view_size": view_size, **trained, "pred_steps": pred_steps}  # a wrong pred_steps fails at reset
     env = MAPFEnv(world=world, max_steps=max_steps, copy_obs=False, collision_system=collision_system, **observation)
     obs, info = env.reset(options={"world": world})
     policy.reset(env)
-    masked = getattr(policy, "replace_invalid", True)
+    masked = policy.replace_invalid
     # PRIMAL's protocol moves the agents one at a time, so a move into a cell held now may still succeed (the
     # holder, earlier in index order, leaves first): the environment refuses what it must, and the mask only counts
     sequential = collision_system == "sequential"

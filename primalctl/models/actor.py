@@ -12,8 +12,9 @@ import numpy as np
 import torch
 
 from primalctl.core.env import MAPFEnv
+from primalctl.core.observation import Observer
 from primalctl.models.network import NetOutput, PrimalNet
-from primalctl.models.prediction import MirrorObserver, predict_cells, select_actions, to_tensors
+from primalctl.models.prediction import predict_cells, select_actions, to_tensors
 
 State = tuple[torch.Tensor, torch.Tensor]
 
@@ -67,25 +68,26 @@ class FeatureCache:
 
 
 class TeamActor:
-    def __init__(self, net: PrimalNet, pred_step: int, prediction: str = "boltzmann",
+    def __init__(self, net: PrimalNet, prediction: str = "boltzmann",
                  device: torch.device | str = "cpu", seed: int = 0, bf16: bool = False,
                  cache_features: bool = False) -> None:
         self.net = net
         # one team acting step after step (evaluation): encode only the agents whose observation changed
         self.cache = FeatureCache() if cache_features else None
         self.bf16 = bf16  # run acting forward passes under bfloat16 autocast (inference only)
-        self.pred_step = pred_step
+        self.pred_step = net.spec.pred_steps  # the network's own observation spec says how many prediction maps
         self.greedy_prediction = prediction == "greedy"
         self.device = torch.device(device)
         self.generator = torch.Generator(device=self.device)
         self.generator.manual_seed(seed)
-        self._mirrors: dict[int, MirrorObserver] = {}
+        self._mirrors: dict[int, Observer] = {}  # per environment: the buffers of its prediction observations
 
-    def _mirror(self, env: MAPFEnv) -> MirrorObserver:
+    def _mirror(self, env: MAPFEnv) -> Observer:
         key = id(env.observer)
-        if key not in self._mirrors or self._mirrors[key].observer.view.shape[0] != env.config.num_agents:
-            self._mirrors[key] = MirrorObserver(env)
-        return self._mirrors[key]
+        mirror = self._mirrors.get(key)
+        if mirror is None or mirror.spec != env.spec_obs or mirror.view.shape[0] != env.config.num_agents:
+            mirror = self._mirrors[key] = Observer(env.spec_obs, env.config.num_agents)
+        return mirror
 
     def forget(self, env: MAPFEnv) -> None:
         self._mirrors.pop(id(env.observer), None)

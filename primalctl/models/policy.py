@@ -27,11 +27,15 @@ from primalctl.models.config import TrainConfig
 from primalctl.models.network import PrimalNet
 from primalctl.models.prediction import rank_actions
 from primalctl.models.trainer import pick_device
+from primalctl.planning.base import BatchPolicy, RankingPolicy
 from primalctl.planning.shield import episode_seed
 from primalctl.shipped import shipped_model_path
 
 
-class ModelPolicy:
+class ModelPolicy(RankingPolicy, BatchPolicy):
+    """A trained network for a whole team: ``act`` (PRIMAL's protocol) and ``preferences`` (the shield's input); it
+    observes with its network's spec (``observation``) and keeps a recurrent state (``memory``/``recall``)."""
+
     def __init__(self, net: PrimalNet, cfg: TrainConfig, device: torch.device, sample: bool = False,
                  source: str = "", seed: int = 0, bf16: bool = False, temperature: float = 1.0) -> None:
         if not temperature > 0:
@@ -39,26 +43,23 @@ class ModelPolicy:
         self.net = net.to(device).for_inference()
         self.cfg = cfg
         self.spec: ObservationSpec = net.spec
+        self.observation: ObservationSpec = net.spec
         self.sample = sample
         self.temperature = temperature
         self.source = source
         self.seed = seed
-        self.actor = TeamActor(self.net, cfg.pred_step, cfg.prediction, device, seed=seed, bf16=bf16,
+        self.actor = TeamActor(self.net, cfg.prediction, device, seed=seed, bf16=bf16,
                                cache_features=True)
         self.state = None
         extra = " + heuristic channels" if self.spec.heuristic else ""
         how = "" if not sample else ", sampled" if temperature == 1.0 else f", sampled at temperature {temperature:g}"
-        self.name = ("PRIMALc" if cfg.pred_step else "PRIMAL") + extra + f" ({Path(source).name or 'model'}{how})"
-
-    def env_kwargs(self) -> dict:
-        """Keywords for MAPFEnv that match what the network was trained on."""
-        return {"view_size": self.spec.view_size, "pred_steps": self.spec.pred_steps, "heuristic": self.spec.heuristic,
-                "neighbour_goals": self.spec.neighbour_goals, "goal_clip": self.spec.goal_clip}
+        kind = "PRIMALc" if self.spec.pred_steps else "PRIMAL"
+        self.name = f"{kind}{extra} ({Path(source).name or 'model'}{how})"
 
     def reset(self, env: MAPFEnv) -> None:
         if env.spec_obs != self.spec:
             raise ConfigError(f"the environment observes {env.spec_obs}, the network expects {self.spec}; "
-                              "make the environment with policy.env_kwargs()")
+                              "make the environment with policy.observation.env_kwargs()")
         self.actor.forget(env)
         self.actor.generator.manual_seed(episode_seed(self.seed, env))
         self.state = self.actor.initial_state(env.config.num_agents)

@@ -14,43 +14,16 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from primalctl import _native
 from primalctl.core.env import MAPFEnv
-from primalctl.core.observation import BASE_CHANNELS, Observer
+from primalctl.core.observation import Observer
 from primalctl.models.network import PrimalNet
 
 
-class MirrorObserver:
-    """Observations of each agent standing at a given cell of its own mirror world."""
-
-    def __init__(self, env: MAPFEnv) -> None:
-        self.observer = Observer(env.spec_obs, env.config.num_agents)
-        self.radius = env.spec_obs.view_size // 2
-
-    def observe(self, env: MAPFEnv, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        grid, occ, obs = env.grid, env.occ, self.observer
-        _native.observe(grid.blocked, grid.pad, self.radius, occ.occ, env.goal_owner, cells, env.goal_cells, None,
-                        obs.view, obs.goal, obs.valid, env.spec_obs.neighbour_goals)
-        env.spec_obs.clip_goals(obs.goal)
-        real = occ.cells
-        moved = np.flatnonzero(cells != real)
-        if moved.size:  # the agent's own real cell is empty in its mirror
-            delta = grid.positions(real[moved]) - grid.positions(cells[moved])
-            inside = (np.abs(delta) <= self.radius).all(axis=1)
-            side = 2 * self.radius + 1
-            flat = np.ravel_multi_index(tuple((delta[inside] + self.radius).T), (side,) * env.config.dim)
-            agents_ch = obs.view[:, 1].reshape(len(cells), -1)
-            agents_ch[moved[inside], flat] = 0
-            offs = env.grid.action_offsets()
-            back = (cells[moved, None] + offs[None, :]) == real[moved, None]
-            rows, acts = np.nonzero(back)
-            obs.valid[moved[rows], acts] = 1
-        spec = env.spec_obs
-        if spec.pred_steps:  # neighbours standing still in every prediction channel
-            obs.view[:, BASE_CHANNELS:spec.heuristic_channel] = obs.view[:, 1:2]
-        if env.config.heuristic:  # the heuristic channels seen from the mirror cells
-            obs.heuristic(occ, cells, env.goal_distances())
-        return obs.view, obs.goal, obs.valid
+def mirror_observe(env: MAPFEnv, observer: Observer, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every agent of ``env`` observing from ``cells`` of its own mirror world (``core.observation.Observer.mirror``),
+    into ``observer``'s buffers (an ``Observer`` of ``env.spec_obs`` kept apart from the environment's own)."""
+    goal_dist = env.goal_distances() if env.spec_obs.heuristic else None
+    return observer.mirror(env.occ, env.goal_owner, env.goal_cells, cells, goal_dist)
 
 
 def select_actions(logits: torch.Tensor, valid: torch.Tensor, greedy: bool,
@@ -83,7 +56,7 @@ def to_tensors(views: list[np.ndarray], goals: list[np.ndarray], device: torch.d
 
 
 @torch.no_grad()
-def predict_cells(net: PrimalNet, envs: list[MAPFEnv], mirrors: list[MirrorObserver],
+def predict_cells(net: PrimalNet, envs: list[MAPFEnv], mirrors: list[Observer],
                   state: tuple[torch.Tensor, torch.Tensor], steps: int, greedy: bool,
                   generator: torch.Generator | None, device: torch.device) -> list[np.ndarray]:
     """(N_e, steps) predicted cells per environment, all teams in one forward pass per prediction step."""
@@ -92,7 +65,7 @@ def predict_cells(net: PrimalNet, envs: list[MAPFEnv], mirrors: list[MirrorObser
     h = (state[0].clone(), state[1].clone())
     out = [np.empty((len(c), steps), dtype=np.int64) for c in cells]
     for k in range(steps):
-        observed = [m.observe(env, c) for m, env, c in zip(mirrors, envs, cells, strict=True)]
+        observed = [mirror_observe(env, m, c) for m, env, c in zip(mirrors, envs, cells, strict=True)]
         view, goal = to_tensors([o[0] for o in observed], [o[1] for o in observed], device)
         valid = torch.from_numpy(np.concatenate([o[2] for o in observed])).to(device).bool()
         res = net(view, goal, h)

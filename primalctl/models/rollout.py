@@ -175,10 +175,9 @@ class Collector:
         episodes go without it, as evaluation does: the expert may rightly step back, and the rule depends on
         the previous position, which the observation does not show."""
         w = self.cfg.world
-        return MAPFEnv(world=world, view_size=w.view_size, max_steps=w.max_steps, pred_steps=self.cfg.pred_step,
-                       heuristic=w.heuristic, neighbour_goals=w.neighbour_goals,
-                       goal_clip=w.goal_clip, collision_system=w.collision_system, training=back_rule, blocking=True,
-                       rewards=to_dict(self.cfg.rewards), copy_obs=False)
+        observation = self.actor.net.spec.env_kwargs()  # the network's spec, built once from the config
+        return MAPFEnv(world=world, max_steps=w.max_steps, collision_system=w.collision_system, training=back_rule,
+                       blocking=True, rewards=to_dict(self.cfg.rewards), copy_obs=False, **observation)
 
     def start_episode(self, slot: Slot, imitation: bool = False) -> None:
         """A new episode in ``slot``: an RL one, or an imitation one (a replayed demonstration, or with ``il_mode:

@@ -143,7 +143,7 @@ class Trainer:
         self.optimizer = self._optimizer()
         self.ema = self._average(payload)
         self.rng = np.random.default_rng([self.cfg.seed, self.rank])
-        self.actor = TeamActor(self.net, self.cfg.pred_step, self.cfg.prediction, self.device,
+        self.actor = TeamActor(self.net, self.cfg.prediction, self.device,
                                seed=self.cfg.seed * 1000 + self.rank)
         if payload is not None:
             self._restore(payload)

@@ -36,6 +36,7 @@ import numpy as np
 
 from primalctl import _native
 from primalctl.core.env import MAPFEnv
+from primalctl.planning.base import RankingPolicy
 from primalctl.planning.rules import ProgressRule
 from primalctl.planning.shield import DistanceRanker, PibtShield, constrained_actions, next_priority
 
@@ -87,24 +88,23 @@ class LacamSearch:
     """One LaCAM search from where ``env``'s agents stand (see the module): the Python loop, the reference of the
     native one and the one network rankers use; public so that benchmarks may time it or change a rule of it."""
 
-    def __init__(self, env: MAPFEnv, ranker: Any, shield: PibtShield, max_depth: int,
+    def __init__(self, env: MAPFEnv, ranker: RankingPolicy, shield: PibtShield, max_depth: int,
                  rules: Sequence[ProgressRule] = ()) -> None:
         self.env, self.ranker, self.shield, self.max_depth = env, ranker, shield, max_depth
         self.rules = tuple(rules)  # progress rules (``planning.rules``), applied to each new configuration
         self.goals = env.goal_cells
         self.offsets, self.blocked = env.grid.action_offsets(), env.grid.blocked.ravel()
-        self.initial = ranker.memory() if hasattr(ranker, "memory") else None
+        self.initial = ranker.memory()
 
     def node(self, cells: np.ndarray, parent: _Node | None) -> _Node:
         """A configuration seen by the policy, its memory carried on from the parent's."""
-        if getattr(self.ranker, "observes", True):
+        if self.ranker.observes:
             self.env.place(cells)
         else:  # a ranker that needs only who stands where (``DistanceRanker``)
             self.env.occ.place(cells)
-        if hasattr(self.ranker, "recall"):
-            self.ranker.recall(parent.memory if parent else self.initial)
+        self.ranker.recall(parent.memory if parent else self.initial)
         prefs = np.asarray(self.ranker.preferences(self.env, None, None), dtype=np.int64)
-        memory = self.ranker.memory() if hasattr(self.ranker, "memory") else None
+        memory = self.ranker.memory()
         priority = next_priority(parent.priority if parent else self.shield.priority, self.shield.base,
                                  cells == self.goals)
         return _Node(cells, parent, parent.depth + 1 if parent else 0, priority, prefs, memory)
@@ -173,7 +173,7 @@ class LacamSearch:
         return SearchResult(np.stack(path[::-1]), found is not None, generated)
 
 
-def lacam(env: MAPFEnv, ranker: Any, shield: PibtShield, budget: SearchBudget | int, max_depth: int,
+def lacam(env: MAPFEnv, ranker: RankingPolicy, shield: PibtShield, budget: SearchBudget | int, max_depth: int,
           rules: Sequence[ProgressRule] = ()) -> SearchResult:
     """Search from where ``env``'s agents stand for a plan that brings every agent to its goal in at most
     ``max_depth`` steps, within ``budget`` (a ``SearchBudget``, or an int: that many configurations, no clock):
@@ -186,7 +186,7 @@ def lacam(env: MAPFEnv, ranker: Any, shield: PibtShield, budget: SearchBudget | 
     return LacamSearch(env, ranker, shield, max_depth, rules).run(budget)
 
 
-def native_ranked(ranker: Any) -> bool:
+def native_ranked(ranker: RankingPolicy) -> bool:
     """Whether the native loop ranks as ``ranker`` does: shortest-path preferences exactly (not a subclass, which
     may rank otherwise), their ties drawn from numpy's PCG64."""
     return type(ranker) is DistanceRanker and type(ranker.generator.bit_generator) is np.random.PCG64

@@ -14,11 +14,14 @@ to the own goal, which with the shield is PIBT itself (``eval --policy pibt``).
 
 from __future__ import annotations
 
+from weakref import WeakKeyDictionary
+
 import numpy as np
 
 from primalctl import _native
 from primalctl.core.env import MAPFEnv
 from primalctl.core.world import world_hash
+from primalctl.planning.base import RankingPolicy
 
 SHIELDS = ("pibt", "lacam", "none")  # eval --shield: one step at a time, a LaCAM search, or none
 
@@ -55,11 +58,13 @@ def constrained_actions(env: MAPFEnv, preferences: np.ndarray, order: np.ndarray
 
 def _scratch(env: MAPFEnv) -> np.ndarray:
     """A zeroed int32 map over the padded grid, kept on the environment (the native call leaves it zeroed)."""
-    scratch = getattr(env, "_shield_scratch", None)
+    scratch = _SCRATCH.get(env)
     if scratch is None or scratch.size != env.grid.volume:
-        scratch = env.grid.new_cell_map()
-        env._shield_scratch = scratch
+        scratch = _SCRATCH[env] = env.grid.new_cell_map()
     return scratch
+
+
+_SCRATCH: WeakKeyDictionary[MAPFEnv, np.ndarray] = WeakKeyDictionary()  # ``_scratch``'s maps, one per environment
 
 
 def episode_seed(seed: int, env: MAPFEnv) -> int:
@@ -121,7 +126,7 @@ def distance_preferences(env: MAPFEnv, rng: np.random.Generator) -> np.ndarray:
     return np.argsort(key, axis=1)
 
 
-class DistanceRanker:
+class DistanceRanker(RankingPolicy):
     """Moves ranked by the distance to the own goal, ties at random (seeded per episode): PIBT's own order."""
 
     name = "shortest-path preferences"

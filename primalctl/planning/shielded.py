@@ -1,38 +1,28 @@
 """Ranking policies and the mechanisms that turn their preferences into moves (docs/evaluation.md).
 
-A ``RankingPolicy`` gives every agent's actions in its order of preference. ``Shielded`` turns them into one
-collision-free joint move per step with the PIBT shield (``planning.shield``); ``Searched`` plans a whole episode with
-LaCAM over the same shield (``planning.lacam``); ``DistanceGuided`` re-orders a policy's ranks distance first, so that
-the policy breaks the ties of PIBT's shortest-path order; ``planning.shield.DistanceRanker`` is PIBT's own order.
+A ``RankingPolicy`` (``planning.base``) gives every agent's actions in its order of preference. ``Shielded`` turns
+them into one collision-free joint move per step with the PIBT shield (``planning.shield``); ``Searched`` plans a whole
+episode with LaCAM over the same shield (``planning.lacam``); ``DistanceGuided`` re-orders a policy's ranks distance
+first, so that the policy breaks the ties of PIBT's shortest-path order; ``planning.shield.DistanceRanker`` is PIBT's
+own order.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, Protocol, runtime_checkable
+from typing import Any
 
 import numpy as np
 
 from primalctl.core.env import MAPFEnv
+from primalctl.core.observation import ObservationSpec
+from primalctl.planning.base import BatchPolicy, RankingPolicy
 from primalctl.planning.lacam import SearchBudget, lacam, refine
 from primalctl.planning.rules import ProgressRule, progress_rule
 from primalctl.planning.shield import PibtShield, distance_first, episode_seed
 
 
-@runtime_checkable
-class RankingPolicy(Protocol):
-    """Preferences for a whole team per call: (N, A) actions per agent, most preferred first."""
-
-    name: str
-
-    def reset(self, env: MAPFEnv) -> None:
-        """Start a new episode on ``env`` (already reset on its world)."""
-
-    def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        """(N, A) each agent's actions in its order of preference, given the last step's observation."""
-
-
-class Shielded:
+class Shielded(BatchPolicy):
     """A ranking policy whose preferences the PIBT collision shield turns into moves (``planning.shield``).
 
     Its moves are valid under the collision model by construction and include following and pushing, which the
@@ -45,8 +35,7 @@ class Shielded:
         self.ranker = ranker
         self.shield = PibtShield(seed)
         self.name = name or f"{ranker.name}, PIBT shield"
-        if hasattr(ranker, "env_kwargs"):
-            self.env_kwargs = ranker.env_kwargs
+        self.observation: ObservationSpec | None = ranker.observation
 
     def reset(self, env: MAPFEnv) -> None:
         self.ranker.reset(env)
@@ -56,7 +45,7 @@ class Shielded:
         return self.shield(env, self.ranker.preferences(env, obs, info))
 
 
-class Searched:
+class Searched(BatchPolicy):
     """A ranking policy planning with LaCAM (``planning.lacam``): at its first step of an episode it searches for a plan
     that brings the whole team home within the step limit and ``budget`` (configurations, each ranked by the policy,
     and seconds), refines a plan found with ``refine`` rounds of large neighbourhood search (``planning.lacam.refine``,
@@ -76,8 +65,7 @@ class Searched:
         self.name = name or f"{ranker.name}, LaCAM"
         self.plan: np.ndarray | None = None
         self.nodes = 0
-        if hasattr(ranker, "env_kwargs"):
-            self.env_kwargs = ranker.env_kwargs
+        self.observation: ObservationSpec | None = ranker.observation
 
     def reset(self, env: MAPFEnv) -> None:
         self.ranker.reset(env)
@@ -97,16 +85,21 @@ class Searched:
         return np.argmax(step[:, None] == env.grid.action_offsets()[None, :], axis=1)
 
 
-class DistanceGuided:
+class DistanceGuided(RankingPolicy):
     """A ranking policy's preferences re-ordered distance first (``planning.shield.distance_first``): the policy
     breaks the ties of PIBT's shortest-path order."""
 
     def __init__(self, ranker: RankingPolicy) -> None:
         self.ranker = ranker
         self.name = ranker.name
-        for attr in ("env_kwargs", "memory", "recall"):
-            if hasattr(ranker, attr):
-                setattr(self, attr, getattr(ranker, attr))
+        self.observation: ObservationSpec | None = ranker.observation
+        self.observes = ranker.observes
+
+    def memory(self) -> Any:
+        return self.ranker.memory()
+
+    def recall(self, memory: Any) -> None:
+        self.ranker.recall(memory)
 
     def reset(self, env: MAPFEnv) -> None:
         self.ranker.reset(env)

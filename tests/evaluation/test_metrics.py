@@ -4,11 +4,13 @@ import numpy as np
 import pytest
 
 from primalctl.core.generators import random_world
+from primalctl.core.observation import ObservationSpec
 from primalctl.core.paths import costs
 from primalctl.core.world import World
 from primalctl.evaluation.metrics import EpisodeMetrics, aggregate, episode_metrics, lower_bounds, ratio
 from primalctl.evaluation.policy import ExpertReplay, ShortestPathBaseline, world_key
 from primalctl.evaluation.runner import run_episode
+from primalctl.planning.base import BatchPolicy
 from primalctl.planning.shield import replace_invalid
 
 
@@ -59,7 +61,7 @@ def test_everyone_on_goal_at_start_is_an_immediate_success():
     assert m.soc_ratio == 1.0
 
 
-class IntoTheWall:
+class IntoTheWall(BatchPolicy):
     name = "wall"
 
     def reset(self, env):
@@ -79,7 +81,7 @@ def test_invalid_actions_become_stays_and_are_counted():
     assert rec.step_times.shape == (6,) and (rec.step_times >= 0).all()
 
 
-class Right:
+class Right(BatchPolicy):
     name = "right"
 
     def reset(self, env):
@@ -150,8 +152,7 @@ def test_a_policy_sets_the_view_side_it_was_trained_with():
     class SevenView(ShortestPathBaseline):
         seen: list = []
 
-        def env_kwargs(self):
-            return {"view_size": 7, "pred_steps": 0}
+        observation = ObservationSpec(2, 7)
 
         def act(self, env, obs, info):
             self.seen.append(obs["view"].shape[-1])

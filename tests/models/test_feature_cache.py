@@ -35,7 +35,7 @@ def test_only_agents_whose_view_changed_are_encoded_and_outputs_match_a_full_pas
     env = MAPFEnv(world=world, view_size=view, heuristic=dim == 2)
     env.reset(options={"world": world})
     net = build_network(env.spec_obs, ModelConfig("small")).eval()
-    actor = TeamActor(net, 0, cache_features=True)
+    actor = TeamActor(net, cache_features=True)
     state = actor.initial_state(3)
     with torch.inference_mode():
         seen, goal, _, out = actor.forward([env], state)
@@ -62,7 +62,7 @@ def test_a_new_episode_starts_a_new_cache():
     env = MAPFEnv(world=world, view_size=11)
     env.reset(options={"world": world})
     net = build_network(ObservationSpec(2, 11, 0), ModelConfig("small")).eval()
-    actor = TeamActor(net, 0, cache_features=True)
+    actor = TeamActor(net, cache_features=True)
     with torch.inference_mode():
         actor.forward([env], actor.initial_state(3))
         actor.forget(env)

@@ -21,7 +21,7 @@ def test_prediction_maps_hold_the_neighbours_predicted_cells_in_view_only():
     """)
     env = MAPFEnv(world=world, view_size=5, pred_steps=2, copy_obs=False)
     env.reset()
-    actor = TeamActor(forced_net(env, RIGHT), pred_step=2, prediction="greedy")
+    actor = TeamActor(forced_net(env, RIGHT), prediction="greedy")
     view, _, _ = actor.observe([env], actor.initial_state(3))
     # everyone predicts two moves right (C is blocked by the border and stays)
     a = view[0]  # A at (0,0): view rows -2..2, cols -2..2
@@ -37,7 +37,7 @@ def test_prediction_treats_others_as_standing_still_and_does_not_touch_the_real_
     world = world_from_ascii("AB...")
     env = MAPFEnv(world=world, view_size=5, pred_steps=2, copy_obs=False)
     env.reset()
-    actor = TeamActor(forced_net(env, RIGHT), pred_step=2, prediction="greedy")
+    actor = TeamActor(forced_net(env, RIGHT), prediction="greedy")
     state = actor.initial_state(2)
     before = (state[0].clone(), state[1].clone())
     view, _, _ = actor.observe([env], state)
@@ -56,7 +56,7 @@ def test_batched_over_several_environments():
         e = MAPFEnv(world=world_from_ascii(text), view_size=3, pred_steps=1, copy_obs=False)
         e.reset()
         envs.append(e)
-    actor = TeamActor(forced_net(envs[0], RIGHT), pred_step=1, prediction="greedy")
+    actor = TeamActor(forced_net(envs[0], RIGHT), prediction="greedy")
     view, goal, valid = actor.observe(envs, actor.initial_state(4))
     assert view.shape == (4, 5, 3, 3) and goal.shape == (4, 3) and valid.shape == (4, 5)
 
@@ -70,7 +70,7 @@ def test_imitation_collection_releases_its_mirrors():
     cfg = load_config(TrainConfig, {"pred_step": 1, "workers": 2, "il_prob": 1.0, "world": {
         "distribution": "uniform", "size": 6, "density": 0.0, "agents": 2, "view_size": 5}})
     env = MAPFEnv(world=world_from_ascii("A.a"), view_size=5, pred_steps=1)
-    actor = TeamActor(forced_net(env, RIGHT), pred_step=1)
+    actor = TeamActor(forced_net(env, RIGHT))
     collector = Collector(cfg, actor, WorldSource(cfg), np.random.default_rng(0))
     segs, stats = collector.collect_imitation(5)
     assert len(stats) == 5 and all(s.imitation for s in segs)
@@ -78,8 +78,9 @@ def test_imitation_collection_releases_its_mirrors():
 
 
 def test_mirror_heuristic_channels_are_seen_from_the_predicted_cell():
+    from primalctl.core.observation import Observer
     from primalctl.core.world import World
-    from primalctl.models.prediction import MirrorObserver
+    from primalctl.models.prediction import mirror_observe
 
     world = world_from_ascii("""
     A..#..
@@ -93,7 +94,7 @@ def test_mirror_heuristic_channels_are_seen_from_the_predicted_cell():
     assert spec.channels == 4 + 2 + 4 and spec.heuristic_channel == 6
     moved = env.occ.cells.copy()
     moved[0] += env.grid.strides[1]  # A one step right, in its mirror
-    view, _, _ = MirrorObserver(env).observe(env, moved)
+    view, _, _ = mirror_observe(env, Observer(env.spec_obs, env.config.num_agents), moved)
     there = World(world.obstacles, np.array([[0, 1], [3, 0]]), world.goals)
     probe = MAPFEnv(world=there, view_size=5, pred_steps=2, heuristic=True)
     expected = probe.reset()[0]["view"]
@@ -104,8 +105,9 @@ def test_mirror_heuristic_channels_are_seen_from_the_predicted_cell():
 
 
 def test_mirror_neighbour_goals_are_seen_from_the_predicted_cell():
+    from primalctl.core.observation import Observer
     from primalctl.core.world import World
-    from primalctl.models.prediction import MirrorObserver
+    from primalctl.models.prediction import mirror_observe
 
     world = world_from_ascii("""
     A.....
@@ -117,7 +119,7 @@ def test_mirror_neighbour_goals_are_seen_from_the_predicted_cell():
     env.reset()
     moved = env.occ.cells.copy()
     moved[0] += env.grid.strides[0] + env.grid.strides[1]  # A to (1, 1), in its mirror: B comes into view
-    view, _, _ = MirrorObserver(env).observe(env, moved)
+    view, _, _ = mirror_observe(env, Observer(env.spec_obs, env.config.num_agents), moved)
     there = World(world.obstacles, np.array([[1, 1], [1, 2]]), world.goals)
     expected = MAPFEnv(world=there, view_size=3, pred_steps=1, neighbour_goals=True).reset()[0]["view"]
     np.testing.assert_array_equal(view[0, 2], expected[0, 2])
@@ -152,7 +154,7 @@ def test_training_rewards_reach_the_rl_environments():
     cfg = load_config(TrainConfig, {"workers": 1, "rewards": {"blocking": -1.0, "collision": -3.0}, "world": {
         "distribution": "uniform", "size": 6, "density": 0.0, "agents": 2, "view_size": 5}})
     env = MAPFEnv(world=world_from_ascii("A.a"), view_size=5)
-    collector = Collector(cfg, TeamActor(forced_net(env, RIGHT), pred_step=0), WorldSource(cfg),
+    collector = Collector(cfg, TeamActor(forced_net(env, RIGHT)), WorldSource(cfg),
                           np.random.default_rng(0))
     made = collector.env_for(world_from_ascii("A.a\nB.b"))
     assert made.config.rewards.blocking == -1.0 and made.config.rewards.collision == -3.0

@@ -202,7 +202,7 @@ def test_goal_clip_is_trained_with_saved_and_changed_on_export(tmp_path):
     for clip in (None, 0.0, 2.0):
         out = export_model(tmp_path / "run" / "checkpoint.pt", tmp_path / f"m{clip}.pt", goal_clip=clip)
         policy = load_policy(out, dim=2, pred_step=1, device="cpu")
-        assert policy.env_kwargs()["goal_clip"] == (0.5 if clip is None else clip)
+        assert policy.observation.env_kwargs()["goal_clip"] == (0.5 if clip is None else clip)
         network_from(read_checkpoint(out))  # spec and config agree
     with pytest.raises(ConfigError, match="goal_clip"):
         export_model(tmp_path / "run" / "checkpoint.pt", tmp_path / "bad.pt", goal_clip=-1.0)
@@ -729,7 +729,7 @@ def test_neighbour_goals_train_checkpoint_evaluate_and_refuse_a_mismatched_init(
     payload = read_checkpoint(tmp_path / "run" / "checkpoint.pt")
     assert payload["obs_spec"] == {"dim": 2, "view_size": 5, "pred_steps": 0, "neighbour_goals": True}
     policy = load_policy(tmp_path / "run" / "checkpoint.pt", dim=2, pred_step=0, device="cpu")
-    assert policy.env_kwargs()["neighbour_goals"] is True
+    assert policy.observation.env_kwargs()["neighbour_goals"] is True
     world = random_world(np.random.default_rng(0), 2, 6, 0.1, 3)
     assert run_episode(policy, world, 20).steps >= 1  # the environment follows the network's observation
     with pytest.raises(ConfigError, match="world.neighbour_goals"):

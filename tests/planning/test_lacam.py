@@ -9,6 +9,7 @@ from primalctl.core.generators import random_world
 from primalctl.core.paths import validate_paths
 from primalctl.core.world import World
 from primalctl.planning import lacam as lacam_module
+from primalctl.planning.base import RankingPolicy
 from primalctl.planning.lacam import lacam
 from primalctl.planning.rules import progress_rule
 from primalctl.planning.shield import (
@@ -131,7 +132,7 @@ def test_distance_first_keeps_the_given_order_among_equal_distances():
     assert distance_first(env, np.array([[UP, RIGHT, -1, -1, -1]])).tolist() == [[UP, RIGHT, -1, -1, -1]]
 
 
-class StayFirst:
+class StayFirst(RankingPolicy):
     """A ranking that breaks PIBT's progress rule: every agent would rather stay than move."""
 
     name = "stay first"
