@@ -25,8 +25,6 @@ from primalctl.core.paths import costs
 from primalctl.evaluation.inference import Inference
 from primalctl.evaluation.metrics import lower_bounds
 from primalctl.evaluation.sources import WorldRequest, build_cells
-from primalctl.planning.lacam import lacam, refine
-from primalctl.planning.shield import episode_seed
 
 
 def sources(args: argparse.Namespace) -> list[tuple[str, list]]:
@@ -69,7 +67,7 @@ def main() -> None:
             env.reset(options={"world": world})
             policy.reset(env)
             t0 = time.perf_counter()
-            found = lacam(env, policy.ranker, policy.shield, policy.budget, cw.cell.max_steps)
+            found = policy.search(env)
             search = time.perf_counter() - t0
             if not found.solved:
                 print(f"{label} world {k}: LaCAM found no plan, skipped")
@@ -78,7 +76,7 @@ def main() -> None:
             first = costs(env.grid.positions(found.cells), world.goals)[0]
             for r in args.rounds:
                 t0 = time.perf_counter()
-                ref = refine(env, found, r, episode_seed(2, env), cw.cell.max_steps)
+                ref = policy.refined(env, found, r)
                 seconds = time.perf_counter() - t0
                 rows.append({"worlds": label, "world": k, "rounds": r,
                              "sum_of_costs": ref.refined[1] if ref.refined else first, "first_plan": first,

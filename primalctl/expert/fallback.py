@@ -17,8 +17,9 @@ from primalctl.core.env import MAPFEnv
 from primalctl.core.paths import costs
 from primalctl.core.world import World
 from primalctl.expert.solution import Solution
-from primalctl.planning.lacam import lacam, refine
-from primalctl.planning.shield import DistanceRanker, PibtShield
+from primalctl.planning.lacam import SearchBudget
+from primalctl.planning.shield import DistanceRanker
+from primalctl.planning.shielded import Searched
 
 FALLBACKS = ("none", "lacam")
 LACAM_PLANNER = "lacam+lns (PIBT preferences)"
@@ -26,14 +27,14 @@ LACAM_PLANNER = "lacam+lns (PIBT preferences)"
 
 def lacam_solution(world: World, *, max_nodes: int, rounds: int, max_steps: int, seed: int = 0) -> Solution:
     """LaCAM's plan for ``world`` (at most ``max_nodes`` configurations, ``max_steps`` steps), refined by
-    ``rounds`` rounds of LNS; status 'solved' with its paths, or 'timeout' when the search found none."""
+    ``rounds`` rounds of LNS: eval's search stage (``planning.shielded.Searched``) with PIBT's own preferences;
+    status 'solved' with its paths, or 'timeout' when the search found none."""
     t0 = time.perf_counter()
     env = MAPFEnv(world=world, max_steps=max_steps, copy_obs=False)
     env.reset(options={"world": world})
-    ranker, shield = DistanceRanker(seed), PibtShield(seed)
-    ranker.reset(env)
-    shield.reset(env)
-    found = refine(env, lacam(env, ranker, shield, max_nodes, max_steps), rounds, seed + 2, max_steps)
+    stage = Searched(DistanceRanker(seed), SearchBudget(max_nodes), rounds, seed)
+    stage.reset(env)
+    found = stage.plan_for(env)
     if not found.solved:
         return Solution("timeout", None, -1, -1, found.nodes, time.perf_counter() - t0, float("nan"), LACAM_PLANNER)
     paths = env.grid.positions(found.cells)

@@ -25,7 +25,8 @@ from primalctl.models.actor import State, TeamActor
 from primalctl.models.config import TrainConfig
 from primalctl.models.prediction import rank_actions, select_actions, to_tensors
 from primalctl.models.worlds import WorldSource, paths_to_actions
-from primalctl.planning.shield import PibtShield, distance_first, move_distances, replace_invalid
+from primalctl.planning.shield import PibtShield, move_distances, replace_invalid
+from primalctl.planning.shielded import guided_move
 
 
 @dataclass
@@ -281,9 +282,9 @@ class Collector:
                     ended.append(i)
                     continue
                 actions = step.actions[lo:hi]
-                if slot.shield is not None:  # as eval's PIBT shield acts: ranks, distance first, then PIBT
+                if slot.shield is not None:  # eval's PIBT stage on this team's ranks
                     prefs = rank_actions(step.out.logits[lo:hi].float(), slot.greedy, self.actor.generator)
-                    actions = slot.shield(slot.env, distance_first(slot.env, prefs.cpu().numpy()))
+                    actions = guided_move(slot.shield, slot.env, prefs.cpu().numpy())
                 elif slot.greedy:
                     valid = torch.from_numpy(step.valid[lo:hi]).to(step.out.logits.device)
                     over = valid if self.cfg.dagger_greedy_over == "valid" else torch.ones_like(valid)

@@ -17,7 +17,7 @@ import numpy as np
 from primalctl.core.env import MAPFEnv
 from primalctl.core.observation import ObservationSpec
 from primalctl.planning.base import BatchPolicy, RankingPolicy
-from primalctl.planning.lacam import SearchBudget, lacam, refine
+from primalctl.planning.lacam import SearchBudget, SearchResult, lacam, refine
 from primalctl.planning.rules import ProgressRule, progress_rule
 from primalctl.planning.shield import PibtShield, distance_first, episode_seed
 
@@ -72,11 +72,24 @@ class Searched(BatchPolicy):
         self.shield.reset(env)
         self.plan = None
 
+    def search(self, env: MAPFEnv) -> SearchResult:
+        """LaCAM's first plan (not refined) from where ``env``'s agents stand, within the step limit left and the
+        budget, with this stage's ranker, shield and progress rules (after ``reset(env)``)."""
+        return lacam(env, self.ranker, self.shield, self.budget, env.config.max_steps - env.steps, self.rules)
+
+    def refined(self, env: MAPFEnv, found: SearchResult, rounds: int | None = None) -> SearchResult:
+        """``found`` after ``rounds`` (None: this stage's ``refine``) rounds of LNS, drawn from a seed of this stage's
+        and the world's (``episode_seed``)."""
+        rounds = self.refine if rounds is None else rounds
+        return refine(env, found, rounds, episode_seed(self.seed + 2, env), env.config.max_steps - env.steps)
+
+    def plan_for(self, env: MAPFEnv) -> SearchResult:
+        """The plan this stage follows from where ``env``'s agents stand: the search's, refined."""
+        return self.refined(env, self.search(env))
+
     def act(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
         if self.plan is None:
-            horizon = env.config.max_steps - env.steps
-            found = lacam(env, self.ranker, self.shield, self.budget, horizon, self.rules)
-            found = refine(env, found, self.refine, episode_seed(self.seed + 2, env), horizon)
+            found = self.plan_for(env)
             self.plan, self.nodes, self._start = found.cells, found.nodes, env.steps
         t = env.steps - self._start
         if t + 1 >= len(self.plan):
@@ -106,6 +119,12 @@ class DistanceGuided(RankingPolicy):
 
     def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
         return distance_first(env, self.ranker.preferences(env, obs, info))
+
+
+def guided_move(shield: PibtShield, env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:
+    """The joint move of eval's PIBT stage, ``Shielded(DistanceGuided(ranker))``, from preferences a ranker gave
+    elsewhere (a rollout that ranks many teams in one batch): re-ordered distance first, then the shield."""
+    return shield(env, distance_first(env, preferences))
 
 
 def shielded(ranker: RankingPolicy, inference: Any, name: str | None = None) -> Shielded | Searched:
