@@ -116,8 +116,8 @@ def load_config(cls: type[T], data: dict | None) -> T:
     return obj
 
 
-def load_yaml(cls: type[T], path: str | Path) -> T:
-    """Load ``cls`` from a YAML file (a mapping at the top level)."""
+def read_yaml(path: str | Path) -> dict:
+    """The mapping a YAML config file holds (empty for an empty file), or a one-line ConfigError naming the file."""
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"config file {path} does not exist")
@@ -127,6 +127,12 @@ def load_yaml(cls: type[T], path: str | Path) -> T:
         raise ConfigError(f"config file {path} is not valid YAML: {str(exc).splitlines()[0]}") from exc
     if not isinstance(data, dict):
         raise ConfigError(f"config file {path} must hold a mapping of keys, not {type(data).__name__}")
+    return data
+
+
+def load_yaml(cls: type[T], path: str | Path) -> T:
+    """Load ``cls`` from a YAML file (a mapping at the top level)."""
+    data = read_yaml(path)
     try:
         return load_config(cls, data)
     except ConfigError as exc:

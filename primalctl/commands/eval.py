@@ -55,10 +55,19 @@ def _opt(help: str, panel: str, *names: str) -> typer.models.OptionInfo:
     return typer.Option(*names, help=help, rich_help_panel=panel, show_default=True)
 
 
+INFERENCE_FLAGS = ("policy", "checkpoint", "pred_step", "heuristic", "view", "shield", "lacam_nodes", "time_limit",
+                   "lacam_refine", "progress_rule", "sample", "temperature", "device", "bf16")  # Inference's fields
+
+
 @reports_errors
 def eval_cmd(
-    policy: Annotated[str, _opt("'model' (a trained network), 'pibt' (PIBT: shortest-path preferences under the "
-                                "shield, no network) or 'shortest-path' (greedy steps, no shield).", POLICY)] = "model",
+    config: Annotated[Path | None, _opt("YAML of inference options, the keys of these panels' flags in snake case "
+                                        "(policy, checkpoint, shield, lacam_nodes, ...); a flag given here "
+                                        "overrides the file. Each run writes DIR/inference.yaml, which reruns "
+                                        "it.", INFERENCE)] = None,
+    policy: Annotated[str | None, _opt("'model' (a trained network), 'pibt' (PIBT: shortest-path preferences under "
+                                       "the shield, no network) or 'shortest-path' (greedy steps, no shield). "
+                                       "\\[default: model]", POLICY)] = None,
     checkpoint: Annotated[Path | None, _opt("Checkpoint of a `train` run; --dim, --pred-step, --heuristic and "
                                             "--view default to what it was trained with, and one given must agree. "
                                             "\\[default: the shipped model for --dim, --pred-step, --heuristic and "
@@ -97,8 +106,8 @@ def eval_cmd(
     sample: Annotated[bool | None, _opt("--sample draws each agent's preference order from the policy; --greedy "
                                         "ranks by probability. \\[default: --sample under a shield, --greedy "
                                         "with --shield none]", INFERENCE, "--sample/--greedy")] = None,
-    temperature: Annotated[float, _opt("With --sample: draw from softmax(logits / T); below 1 is closer to greedy.",
-                                       INFERENCE)] = 1.0,
+    temperature: Annotated[float | None, _opt("With --sample: draw from softmax(logits / T); below 1 is closer to "
+                                              "greedy. \\[default: 1]", INFERENCE)] = None,
     collision_system: Annotated[str | None, _opt("How the moves are applied: 'sequential' (PRIMAL's test protocol: "
                                                  "one agent at a time in index order), 'block_both' (all at once, a "
                                                  "cell several agents move into goes to nobody) or 'priority' (to "
@@ -129,8 +138,9 @@ def eval_cmd(
     out: Annotated[Path, _opt("Folder for results and plots.", OUTPUT, "--out", "-o")] = Path("eval-out"),
     save_paths: Annotated[Path | None, _opt("Write every episode's trajectories to this paths file.", OUTPUT)] = None,
     animate: Annotated[int, _opt("Write DIR/animation.gif of the first K episodes.", OUTPUT)] = 0,
-    device: Annotated[str, _opt("auto, cpu or cuda (for the model).", RUN)] = "auto",
-    bf16: Annotated[bool, _opt("Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs).", RUN)] = False,
+    device: Annotated[str | None, _opt("auto, cpu or cuda (for the model). \\[default: auto]", RUN)] = None,
+    bf16: Annotated[bool | None, _opt("Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs). "
+                                      "\\[default: off]", RUN, "--bf16/--no-bf16")] = None,
     workers: Annotated[int, _opt("Episodes in parallel processes.", RUN)] = 1,
 ) -> None:
     """Evaluate a policy: success, episode length, sum of costs and more per cell of worlds.
@@ -143,19 +153,29 @@ def eval_cmd(
     the 11^3 view), the best decentralised model on validation worlds, unless --pred-step, --heuristic, --view or
     --checkpoint chooses another; `--policy pibt` is the shield without a network.
 
-    Writes a table, DIR/results.json (a list of cells), results.csv, episodes.csv and plots (success.png,
-    episode_length.png); PRIMAL's published success appears beside the cells it covers. Each finished cell is
+    Writes a table, DIR/results.json (a list of cells), results.csv, episodes.csv, inference.yaml (every inference
+    option, which --config reads back) and plots (success.png, episode_length.png); PRIMAL's published success appears beside the cells it covers. Each finished cell is
     kept in DIR/.partial until the end: rerun a killed evaluation with the same command to resume it.
     """
     from primalctl.core.collision import COLLISION_SYSTEMS
     from primalctl.evaluation.baseline import BaselineSpec
     from primalctl.evaluation.errors import EvaluationError
-    from primalctl.evaluation.inference import Inference
+    from primalctl.evaluation.inference import Inference, options_from_yaml, write_yaml
     from primalctl.evaluation.pipeline import EvalSpec
     from primalctl.evaluation.plan import check_dimension, model_choice, plan_outputs, policy_for
     from primalctl.evaluation.report import results_table
     from primalctl.evaluation.sources import WorldRequest, build_cells
 
+    given = dict(options_from_yaml(config)) if config is not None else {}
+    flags = {"policy": policy, "checkpoint": checkpoint, "pred_step": pred_step, "heuristic": heuristic, "view": view,
+             "shield": shield, "lacam_nodes": lacam_nodes, "time_limit": time_limit, "lacam_refine": lacam_refine,
+             "progress_rule": progress_rule, "sample": sample, "temperature": temperature, "device": device,
+             "bf16": bf16}
+    given.update({k: v for k, v in flags.items() if v is not None})  # the command line over the file
+    policy, shield, checkpoint = given.get("policy", "model"), given.get("shield"), given.get("checkpoint")
+    pred_step, heuristic, view = given.get("pred_step"), given.get("heuristic"), given.get("view")
+    checkpoint = None if checkpoint is None else Path(checkpoint)
+    dim = given.get("dim") if dim is None else dim  # the file's dimension where --dim is left out
     unshielded = shield == "none" or (shield is None and policy == "shortest-path")
     collision_system = collision_system or ("sequential" if unshielded else "block_both")
     if collision_system not in COLLISION_SYSTEMS:
@@ -166,10 +186,10 @@ def eval_cmd(
     check_dimension(cells, model)
     model = model.for_protocol(cells, unshielded)  # PRIMAL's test: the shipped model chosen for it
     plan_outputs(out, save_paths, animate, workers)
-    inference = Inference(policy=policy, checkpoint=None if checkpoint is None else str(checkpoint),
-                          pred_step=model.pred_step, heuristic=model.heuristic, view=model.view, sample=sample,
-                          temperature=temperature, bf16=bf16, device=device, shield=shield, lacam_nodes=lacam_nodes,
-                          time_limit=time_limit, lacam_refine=lacam_refine, progress_rule=progress_rule)
+    options = {k: given[k] for k in INFERENCE_FLAGS if k in given}
+    inference = Inference(**{"device": "auto", **options, "policy": policy,
+                             "checkpoint": None if checkpoint is None else str(checkpoint),
+                             "pred_step": model.pred_step, "heuristic": model.heuristic, "view": model.view})
     factory, built = policy_for(inference, cells)  # the worlds' dimension; every option checked
     if note:
         console.print(note)
@@ -179,6 +199,7 @@ def eval_cmd(
                     collision_system)
     result, journal = _run(spec, built, out)
     console.print(results_table(result, f"primalctl eval: {built.name}"))
-    for path in _write_outputs(result, out, built.name, save_paths, animate):
+    for path in [write_yaml(factory, out / "inference.yaml"), *_write_outputs(result, out, built.name, save_paths,
+                                                                             animate)]:
         console.print(f"wrote {path}")
     journal.clear()

@@ -2,7 +2,8 @@
 written here once. ``Inference(...).resolved()`` checks the options together (one-line ``EvaluationError``s) and
 fills in the defaults; a resolved Inference is also the picklable factory worker processes build their policy
 from (``inference()``), and its canonical form, with the checkpoint's content hash, is what a resumed evaluation
-must match (``fingerprint``)."""
+must match (``fingerprint``). ``eval --config FILE`` reads its options from YAML (``options_from_yaml``; the flags given
+override them), and eval writes the resolved one beside its results (``write_yaml``), which ``--config`` reruns."""
 
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from primalctl.config import load_config, read_yaml, to_dict
+from primalctl.errors import ConfigError
 from primalctl.evaluation.errors import EvaluationError
 from primalctl.planning.lacam import LACAM_NODES, SearchBudget
 from primalctl.planning.rules import rule_names
@@ -149,3 +152,24 @@ class Inference:
                 self.dim, self.pred_step, bool(self.heuristic), self.view)
             options["checkpoint"] = file_digest(path) if path.is_file() else str(path)
         return {"inference": options}
+
+
+def options_from_yaml(path: str | Path) -> dict:
+    """The options a YAML file of eval's inference sets (its keys are ``Inference``'s fields), checked as training's
+    config is: an unknown key or a wrong type is a one-line error naming the file and the key. Only the keys the
+    file holds: the others keep eval's defaults, and a flag given on the command line overrides any of them."""
+    data = read_yaml(path)
+    try:
+        load_config(Inference, data)
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+    return data
+
+
+def write_yaml(inference: Inference, path: Path) -> Path:
+    """``inference`` (resolved: every option explicit) as the YAML ``options_from_yaml`` reads."""
+    import yaml
+
+    path.write_text("# eval's inference for these results: primalctl eval --config THIS_FILE reruns it\n"
+                    + yaml.safe_dump(to_dict(inference), sort_keys=False))
+    return path

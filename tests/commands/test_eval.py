@@ -478,3 +478,36 @@ def test_the_shielded_default_keeps_its_own_model(tmp_path, args, fragment):
                            "--out", str(tmp_path / "e")]))
     policy = json.loads((tmp_path / "e" / "results.json").read_text())[0]["policy"]
     assert fragment in policy, policy
+
+
+def test_a_config_file_sets_the_inference_flags_override_it_and_the_written_one_reruns_it(tmp_path):
+    config = tmp_path / "pibt.yaml"
+    config.write_text("policy: pibt\nshield: pibt\n")
+    worlds = ["--size", "8", "--density", "0.2", "--agents", "6", "--episodes", "3", "--seed", "4"]
+    ok(runner.invoke(app, ["eval", "--config", config, *worlds, "--out", tmp_path / "a"]))
+    written = (tmp_path / "a" / "inference.yaml").read_text()
+    assert "policy: pibt" in written and "shield: pibt" in written and "lacam_refine: 0" in written
+    ok(runner.invoke(app, ["eval", "--config", config, "--shield", "lacam", "--lacam-refine", "5", *worlds,
+                           "--out", tmp_path / "b"]))
+    overridden = (tmp_path / "b" / "inference.yaml").read_text()
+    assert "policy: pibt" in overridden and "shield: lacam" in overridden and "lacam_refine: 5" in overridden
+    ok(runner.invoke(app, ["eval", "--config", tmp_path / "b" / "inference.yaml", *worlds, "--out", tmp_path / "c"]))
+    assert (tmp_path / "c" / "inference.yaml").read_text() == overridden
+    def plans(run):  # every column but the time per step
+        return [line.rsplit(",", 1)[0] for line in (tmp_path / run / "episodes.csv").read_text().splitlines()]
+
+    assert plans("c") == plans("b") and len(plans("b")) == 4
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("polcy: pibt\n", "polcy: unknown key"),
+    ("lacam_nodes: many\n", "lacam_nodes: expected an integer"),
+    ("- pibt\n", "must hold a mapping"),
+    ("shield: lacam\nprogress_rule: nope\n", "--progress-rule 'nope' is not one of"),
+])
+def test_a_bad_config_file_is_one_line_and_leaves_nothing(tmp_path, text, fragment):
+    config = tmp_path / "bad.yaml"
+    config.write_text(text)
+    res = runner.invoke(app, ["eval", "--config", config, "--size", "6", "--agents", "2", "--out", tmp_path / "out"])
+    one_line_error(res, fragment)
+    assert not (tmp_path / "out").exists()
