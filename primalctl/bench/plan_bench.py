@@ -11,8 +11,9 @@ from typing import Any
 from primalctl.core.env import MAPFEnv
 from primalctl.evaluation.inference import LACAM_REFINE
 from primalctl.evaluation.sources import WorldRequest, build_cells
-from primalctl.planning.lacam import LACAM_NODES, SearchBudget, lacam, refine
-from primalctl.planning.shield import DistanceRanker, PibtShield, episode_seed
+from primalctl.planning.lacam import LACAM_NODES, SearchBudget
+from primalctl.planning.shield import DistanceRanker
+from primalctl.planning.shielded import Searched
 
 
 def plan_case(agents: int, episodes: int, seed: int, rounds: int = LACAM_REFINE) -> dict[str, Any]:
@@ -26,12 +27,11 @@ def plan_case(agents: int, episodes: int, seed: int, rounds: int = LACAM_REFINE)
         env.reset(options={"world": world})
         env.goal_distances()
         t1 = time.perf_counter()
-        ranker, shield = DistanceRanker(), PibtShield(0)
-        ranker.reset(env)
-        shield.reset(env)
-        found = lacam(env, ranker, shield, SearchBudget(LACAM_NODES), cw.cell.max_steps)
+        stage = Searched(DistanceRanker(), SearchBudget(LACAM_NODES), rounds)  # eval's --policy pibt search
+        stage.reset(env)
+        found = stage.search(env)
         t2 = time.perf_counter()
-        refined = refine(env, found, rounds, episode_seed(2, env), cw.cell.max_steps)
+        refined = stage.refined(env, found)
         t3 = time.perf_counter()
         before, after = refined.refined or (1, 1)
         rows.append({"reset_s": t1 - t0, "search_s": t2 - t1, "refine_s": t3 - t2, "solved": found.solved,

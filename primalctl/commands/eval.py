@@ -154,8 +154,9 @@ def eval_cmd(
     --checkpoint chooses another; `--policy pibt` is the shield without a network.
 
     Writes a table, DIR/results.json (a list of cells), results.csv, episodes.csv, inference.yaml (every inference
-    option, which --config reads back) and plots (success.png, episode_length.png); PRIMAL's published success appears beside the cells it covers. Each finished cell is
-    kept in DIR/.partial until the end: rerun a killed evaluation with the same command to resume it.
+    option, which --config reads back) and plots (success.png, episode_length.png); PRIMAL's published success
+    appears beside the cells it covers. Each finished cell is kept in DIR/.partial until the end: rerun a killed
+    evaluation with the same command to resume it.
     """
     from primalctl.core.collision import COLLISION_SYSTEMS
     from primalctl.evaluation.baseline import BaselineSpec
