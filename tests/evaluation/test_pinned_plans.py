@@ -46,7 +46,7 @@ RECORDED: dict[str, tuple[list[tuple[bool, int, int]], str]] = {
     "2d-pibt-alone": ([(True, 11, 71), (True, 12, 79)], "cdfd30b847e7353e"),
     "2d-primalc": ([(True, 11, 71), (True, 12, 79)], "ca056c5b324911c2"),
     "3d-default": ([(True, 8, 45), (True, 13, 52)], "98bb88723d5fddca"),
-    "3d-primalc-pibt-shield": ([(True, 8, 45), (True, 13, 52)], "5e9a00071c99b5fe"),
+    "3d-primalc-pibt-shield": ([(True, 8, 45), (True, 13, 52)], "6866cba8c4b0c315"),
     "3d-unshielded": ([(True, 8, 46), (False, 64, 104)], "9ffb35b0c4bf415f"),
 }
 
