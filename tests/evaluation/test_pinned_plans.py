@@ -47,7 +47,7 @@ RECORDED: dict[str, tuple[list[tuple[bool, int, int]], str]] = {
     "2d-primalc": ([(True, 11, 71), (True, 12, 79)], "ca056c5b324911c2"),
     "3d-default": ([(True, 8, 45), (True, 13, 52)], "98bb88723d5fddca"),
     "3d-primalc-pibt-shield": ([(True, 8, 45), (True, 13, 52)], "6866cba8c4b0c315"),
-    "3d-unshielded": ([(True, 8, 46), (False, 64, 104)], "9ffb35b0c4bf415f"),
+    "3d-unshielded": ([(True, 8, 46), (True, 14, 55)], "81ff0860c9a6b094"),
 }
 
 

@@ -1,4 +1,4 @@
-# The last leg of the shipped primal-3d-pred2-heuristic-view11.pt (62 minutes on one core, from the model of
+# The second-last leg of the shipped primal-3d-pred2-heuristic-view11.pt (62 minutes on one core, from the model of
 # learn-3d-pred2-heuristic-view11.yaml: git show 8de1347:primalctl/models/shipped/primal-3d-pred2-heuristic-view11.pt),
 # for PRIMAL's own test (eval --shield none, where it is the 3D model): the cubes
 # grow from 8-16 to 8-24 and the teams from 4-8 to 4-32, so that goals lie farther and agents meet in crowds
