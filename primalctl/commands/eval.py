@@ -55,10 +55,6 @@ def _opt(help: str, panel: str, *names: str) -> typer.models.OptionInfo:
     return typer.Option(*names, help=help, rich_help_panel=panel, show_default=True)
 
 
-INFERENCE_FLAGS = ("policy", "checkpoint", "pred_step", "heuristic", "view", "shield", "lacam_nodes", "time_limit",
-                   "lacam_refine", "progress_rule", "sample", "temperature", "device", "bf16")  # Inference's fields
-
-
 @reports_errors
 def eval_cmd(
     config: Annotated[Path | None, _opt("YAML of inference options, the keys of these panels' flags in snake case "
@@ -187,8 +183,7 @@ def eval_cmd(
     check_dimension(cells, model)
     model = model.for_protocol(cells, unshielded)  # PRIMAL's test: the shipped model chosen for it
     plan_outputs(out, save_paths, animate, workers)
-    options = {k: given[k] for k in INFERENCE_FLAGS if k in given}
-    inference = Inference(**{"device": "auto", **options, "policy": policy,
+    inference = Inference(**{"device": "auto", **given, "policy": policy,  # dim: policy_for takes the worlds' one
                              "checkpoint": None if checkpoint is None else str(checkpoint),
                              "pred_step": model.pred_step, "heuristic": model.heuristic, "view": model.view})
     factory, built = policy_for(inference, cells)  # the worlds' dimension; every option checked

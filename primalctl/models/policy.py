@@ -43,7 +43,6 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
         self.net = net.to(device).for_inference()
         self.cfg = cfg
         self.spec: ObservationSpec = net.spec
-        self.observation: ObservationSpec = net.spec
         self.sample = sample
         self.temperature = temperature
         self.source = source
@@ -55,6 +54,11 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
         how = "" if not sample else ", sampled" if temperature == 1.0 else f", sampled at temperature {temperature:g}"
         kind = "PRIMALc" if self.spec.pred_steps else "PRIMAL"
         self.name = f"{kind}{extra} ({Path(source).name or 'model'}{how})"
+
+    @property
+    def observation(self) -> ObservationSpec:
+        """The network's own spec: what its environment must observe with."""
+        return self.spec
 
     def reset(self, env: MAPFEnv) -> None:
         if env.spec_obs != self.spec:

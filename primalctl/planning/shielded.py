@@ -35,7 +35,11 @@ class Shielded(BatchPolicy):
         self.ranker = ranker
         self.shield = PibtShield(seed)
         self.name = name or f"{ranker.name}, PIBT shield"
-        self.observation: ObservationSpec | None = ranker.observation
+
+    @property
+    def observation(self) -> ObservationSpec | None:
+        """The ranker's: what the environment must observe with."""
+        return self.ranker.observation
 
     def reset(self, env: MAPFEnv) -> None:
         self.ranker.reset(env)
@@ -65,7 +69,11 @@ class Searched(BatchPolicy):
         self.name = name or f"{ranker.name}, LaCAM"
         self.plan: np.ndarray | None = None
         self.nodes = 0
-        self.observation: ObservationSpec | None = ranker.observation
+
+    @property
+    def observation(self) -> ObservationSpec | None:
+        """The ranker's: what the environment must observe with."""
+        return self.ranker.observation
 
     def reset(self, env: MAPFEnv) -> None:
         self.ranker.reset(env)
@@ -105,8 +113,14 @@ class DistanceGuided(RankingPolicy):
     def __init__(self, ranker: RankingPolicy) -> None:
         self.ranker = ranker
         self.name = ranker.name
-        self.observation: ObservationSpec | None = ranker.observation
-        self.observes = ranker.observes
+
+    @property
+    def observation(self) -> ObservationSpec | None:
+        return self.ranker.observation
+
+    @property
+    def observes(self) -> bool:
+        return self.ranker.observes
 
     def memory(self) -> Any:
         return self.ranker.memory()
