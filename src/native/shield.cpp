@@ -150,8 +150,10 @@ private:
         return false;
     }
 
-    // The agent i should pull along instead of pushing (PIBT's swap, as in LaCAM3): the one on its first choice,
-    // when pushing it would jam and there is room behind i. -1 when none.
+    // The agent i should pull along instead of pushing (PIBT's swap, as in LaCAM3), when there is room behind i:
+    // the one on its first choice, when pushing it would jam; or else (the "clear" case of Push and Swap) a
+    // neighbour that would follow i into its first choice and then have to get past it in the corridor ahead:
+    // i backs away at once and lets it through. -1 when none.
     int64_t swap_partner(int64_t i, const int64_t* cand, int64_t m) const {
         const int64_t here = cells_[i];
         if (m == 0 || cand[0] == 0) return -1;
@@ -159,6 +161,12 @@ private:
         if (g_.blocked[first]) return -1;
         const int64_t j = static_cast<int64_t>(occ_[first]) - 1;
         if (j >= 0 && next_[j] < 0 && swap_required(i, j, here, first) && swap_possible(first, here)) return j;
+        for (int64_t d = 1; d < g_.n_actions(); ++d) {  // the clear case: seen from one step ahead
+            const int64_t u = here + g_.action_offset(d);
+            const int64_t k = static_cast<int64_t>(occ_[u]) - 1;
+            if (g_.blocked[u] || u == first || k < 0) continue;
+            if (swap_required(k, i, here, first) && swap_possible(first, here)) return k;
+        }
         return -1;
     }
 

@@ -190,3 +190,22 @@ def test_deadlock_detection_looks_two_to_four_configurations_back_among_the_same
     np.testing.assert_array_equal(c1.prefs[1:], policy_prefs[1:])
     assert not (stuck_prefs == policy_prefs[0]).all()  # stay first is not distance first: the row did change
     assert rule.after(search, c3, c2) == []  # nothing new: nothing searched again
+
+
+def test_the_warehouse_aisles_are_passed_with_the_clear_case():
+    """The shipped warehouse's one-cell aisles with 100 agents (eval's fifth placement of seed 777): PIBT's swap with its
+    clear case lets agents pass in the aisles, and LaCAM finds a plan within a few hundred configurations, where
+    without the clear case it found none in 200,000 (and LaCAM3 without it fails as well)."""
+    from pathlib import Path
+
+    from primalctl.evaluation.sources import WorldRequest, build_cells
+
+    world = build_cells(WorldRequest(map=Path("warehouse-48x32"), agents=100, episodes=5, seed=777))[0][0].worlds[1]
+    env = started(world)
+    ranker, shield = DistanceRanker(0), PibtShield(0)
+    ranker.reset(env)
+    shield.reset(env)
+    found = lacam(env, ranker, shield, 500, 256)
+    assert found.solved
+    report = validate_paths(world, env.grid.positions(found.cells), require_goals=True)
+    assert report.valid, str(report)

@@ -140,6 +140,21 @@ def test_the_swap_pulls_even_when_walls_rank_last():
     assert actions[1] == RIGHT and actions[0] in (RIGHT, DOWN)
 
 
+def test_the_clear_case_backs_away_and_lets_a_follower_go_first():
+    """A stands at the mouth of a dead end, its goal the first cell in; B, beside A, has its goal at the far end.
+    Were A to step in, B would follow it and then have to get past it in the dead end (Push and Swap's "clear"
+    case of PIBT's swap): so A backs away and pulls B into its cell, and B goes in first. Without the swap A steps
+    in and B follows."""
+    world = World(world_from_ascii(".B##\n.A..\n..##").obstacles, np.array([[1, 1], [0, 1]]),
+                  np.array([[1, 2], [1, 3]]))
+    env = MAPFEnv(world=world, view_size=3, copy_obs=False)
+    env.reset(options={"world": world})
+    prefs = np.array([[RIGHT, STAY, UP, DOWN, LEFT], [DOWN, STAY, LEFT, UP, RIGHT]])
+    assert shield_actions(env, prefs, np.array([0, 1])).tolist() == [LEFT, DOWN]
+    assert shield_actions(env, prefs, np.array([0, 1]), swap=False).tolist() == [RIGHT, DOWN]
+    assert run(env, shielded=True, steps=4)  # B in, A behind it: home in three steps
+
+
 def run(env: MAPFEnv, shielded: bool, steps: int = 60) -> bool:
     """Shortest-path preferences; shielded: PIBT; else the naive shield (each agent's first choice, refused
     moves become stays by the collision model)."""
