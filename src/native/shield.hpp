@@ -28,7 +28,9 @@ struct ShieldStats {
 // PIBT's swap (Okumura, "Engineering LaCAM*", AAMAS 2024; LaCAM3): when agent i's first choice is the cell of an
 // agent j that wants to get past i, and pushing j ahead along the corridor would only jam it into a dead end, while
 // behind i the corridor branches, i backs away first and pulls j along into its cell, until they reach the branch
-// and can pass. Needs each agent's distances to its goal and the goals.
+// and can pass. Its "clear" case (from Push and Swap, Luna & Bekris 2011): when a neighbour k would follow i into
+// its first choice and then have to get past i in the corridor ahead, i backs away at once and pulls k into its
+// cell, so that k goes in first. Needs each agent's distances to its goal and the goals.
 struct SwapTables {
     const int32_t* dist;   // n x volume, -1 where unreachable
     const int64_t* goals;  // n goal cells
