@@ -119,7 +119,8 @@ def eval_cmd(
     seed: Annotated[int, _opt("Seed; world k of a cell is drawn from default_rng((seed, k)).", WORLDS)] = 0,
     max_steps: Annotated[int | None, _opt("Step limit. \\[default: PRIMAL's, 256; 384 from side 80; 512 from side "
                                           "160; beyond, 1.6 times the longest path of the empty world, e.g. 1,607 "
-                                          "at 500x500]", WORLDS)] = None,
+                                          "at 500x500; on a --map, scaled by how much longer its longest shortest "
+                                          "path is than the empty world's, e.g. 1,192 on maze-33x33]", WORLDS)] = None,
     data: Annotated[Path | None, _opt("Evaluate on the worlds of this dataset (.h5).", WORLDS)] = None,
     map_file: Annotated[Path | None, _opt("MovingAI .map (or .3dmap) file, or a shipped map's name.", WORLDS,
                                                    "--map")] = None,

@@ -17,7 +17,7 @@ from primalctl.core import formats
 from primalctl.core.dataset import Dataset
 from primalctl.core.formats import load_world_from_files
 from primalctl.core.generators import random_world
-from primalctl.core.world import World, step_limit
+from primalctl.core.world import World, map_step_limit, step_limit
 
 # The team-fit rule used when no --size is given: agents fill at most 1/25 of the cells (PRIMAL's largest
 # test, 1024 agents on 160x160, fills 4%), on the smallest side of this list that allows it.
@@ -82,7 +82,7 @@ def map_cell(map_file: Path, scen: Path | None, agents: int, episodes: int, seed
     worlds = [load_world_from_files(map_file, scen, agents=agents, rng=np.random.default_rng([seed, k]))
               for k in range(count)]
     w = worlds[0]
-    cell = Cell(w.dim, w.shape, round(w.density, 4), w.num_agents, max_steps or step_limit(w.shape), "map",
+    cell = Cell(w.dim, w.shape, round(w.density, 4), w.num_agents, max_steps or map_step_limit(w.obstacles), "map",
                 map_file.name)
     return CellWorlds(cell, worlds)
 

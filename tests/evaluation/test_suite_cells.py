@@ -34,6 +34,29 @@ def test_step_limits_by_size():
     assert step_limit((200, 200, 200)) == 962  # 3D: the longest path of a cube is three sides long
 
 
+def test_a_maps_step_limit_grows_with_its_longest_path():
+    """A map keeps PRIMAL's limit when its longest shortest path is no longer than the empty world's, and gets
+    proportionally more steps when its corridors wind (the shipped maze: 298 steps against 64 across)."""
+    from pathlib import Path
+
+    from primalctl.core.ascii import world_from_ascii
+    from primalctl.core.world import longest_shortest_path, map_step_limit
+
+    assert longest_shortest_path(np.zeros((10, 20), bool)) == 9 + 19
+    snake = world_from_ascii("....\n###.\n....\n.###\n....").obstacles  # one corridor of 14 cells
+    assert longest_shortest_path(snake) == 13
+    walled = np.zeros((5, 30), bool)
+    walled[:, 3] = True  # two components: 5x3 (diameter 6) and 5x26 (diameter 29)
+    assert longest_shortest_path(walled) == 29
+    assert longest_shortest_path(np.ones((3, 3), bool)) == 0
+    assert map_step_limit(np.zeros((40, 40), bool)) == 256 == step_limit((40, 40))
+    assert map_step_limit(snake) == -(-256 * 13 // 7)
+    maze = build_cells(WorldRequest(map=Path("maze-33x33"), agents=4, episodes=1))[0][0].cell
+    warehouse = build_cells(WorldRequest(map=Path("warehouse-48x32"), agents=4, episodes=1))[0][0].cell
+    assert (maze.max_steps, warehouse.max_steps) == (1192, 256)
+    assert build_cells(WorldRequest(map=Path("maze-33x33"), agents=4, episodes=1, max_steps=300))[0][0].cell.max_steps == 300
+
+
 def test_world_fit_for_a_thousand_agents():
     assert fit_world(2, 1000) == (160, 0.0)
     assert fit_world(3, 1000) == (32, 0.1)
