@@ -4,7 +4,8 @@ Episode: success (all agents on their goals at the same time within the step lim
 (the makespan when successful, else the step limit, as PRIMAL counted it); sum of costs
 (``core.paths.costs``); lower bounds, the sum and the max of the agents' individual shortest distances,
 and the ratios of sum of costs and episode length to them; the fraction of agents on goal at the end;
-collisions and invalid actions per agent-step; planning time per step.
+collisions and invalid actions per agent-step; planning time per step; whether the policy proved that no plan
+exists (a LaCAM search that generated every reachable configuration: the episode ends there, a failure).
 Cell: success rate, mean episode length over all episodes; costs and ratios over successful episodes only
 (a failed episode's cost is not a solution's cost); rates per agent-step over all steps of all episodes.
 """
@@ -34,6 +35,7 @@ class EpisodeMetrics:
     collisions: int = 0
     invalid_actions: int = 0
     planning_time: float = 0.0  # seconds: policy.act over the episode, or the expert's search
+    no_plan: bool = False  # the policy proved that no plan exists (the episode ended there)
 
     @property
     def soc_ratio(self) -> float | None:
@@ -75,7 +77,8 @@ def episode_metrics(rec: EpisodeRecord) -> EpisodeMetrics:
     lb_sum, lb_max = lower_bounds(rec.world)
     length = rec.makespan if rec.success else rec.max_steps
     return EpisodeMetrics(rec.success, length, rec.sum_of_costs, lb_sum, lb_max, rec.world.num_agents, rec.steps,
-                          rec.on_goal_fraction, rec.collisions, rec.invalid_actions, float(rec.step_times.sum()))
+                          rec.on_goal_fraction, rec.collisions, rec.invalid_actions, float(rec.step_times.sum()),
+                          rec.no_plan)
 
 
 def solution_metrics(world: World, sol: Solution, max_steps: int) -> EpisodeMetrics:
@@ -112,4 +115,5 @@ def aggregate(episodes: Sequence[EpisodeMetrics]) -> dict:
         "invalid_per_agent_step": sum(m.invalid_actions for m in episodes) / agent_steps,
         "mean_step_time_ms": 1e3 * sum(m.planning_time for m in episodes) / steps,
         "mean_planning_time_s": _mean([m.planning_time for m in episodes]),
+        "no_plan_episodes": sum(m.no_plan for m in episodes),
     }

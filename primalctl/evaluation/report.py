@@ -65,6 +65,8 @@ def cell_line(index: int, total: int, c: CellResult, loaded: bool = False) -> st
         parts.append(f"{c.baseline_name} {_pct(c.baseline_summary['success_rate'])}")
     if c.published is not None:
         parts.append(f"PRIMAL published {_pct(c.published)}")
+    if s.get("no_plan_episodes"):
+        parts.append(f"{s['no_plan_episodes']} of {s['episodes']} with no plan under the collision model")
     return ", ".join(parts) + (" (from the earlier run)" if loaded else "")
 
 
@@ -126,7 +128,8 @@ def episode_rows(result: EvalResult) -> list[dict]:
                    "episode_length": m.episode_length, "sum_of_costs": m.sum_of_costs, "lb_sum": m.lb_sum,
                    "lb_max": m.lb_max, "soc_ratio": m.soc_ratio, "makespan_ratio": m.length_ratio,
                    "on_goal_fraction": m.on_goal_fraction, "collisions_per_agent_step": m.collisions_per_agent_step,
-                   "invalid_per_agent_step": m.invalid_per_agent_step, "mean_step_time_ms": 1e3 * m.mean_step_time}
+                   "invalid_per_agent_step": m.invalid_per_agent_step, "mean_step_time_ms": 1e3 * m.mean_step_time,
+                   "no_plan": m.no_plan}
             if b is not None:
                 row.update(baseline_success=b.success, baseline_episode_length=b.episode_length,
                            baseline_sum_of_costs=b.sum_of_costs, baseline_time_s=b.planning_time)

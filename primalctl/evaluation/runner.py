@@ -1,6 +1,6 @@
 """One evaluation episode: a team policy on a world until every agent is on its goal or the step limit.
 
-Per step the runner times ``policy.act``, replaces actions the valid-action mask forbids by stay and
+Per step the runner times ``policy.act`` (and ends the episode where the policy proves that no plan exists), replaces actions the valid-action mask forbids by stay and
 counts them (paper 5.2; skipped for policies with ``replace_invalid = False``; under ``sequential``, PRIMAL's
 protocol, only counted: the environment refuses them as it steps the agents in turn), counts the moves the
 collision model refused, and keeps each agent's last step off its goal, so the sum of costs needs no
@@ -36,6 +36,7 @@ class EpisodeRecord:
     invalid_actions: int  # actions the valid-action mask forbade (replaced by stay)
     step_times: np.ndarray  # (steps,) seconds spent in policy.act per step
     paths: np.ndarray | None  # (steps+1, N, D) when kept
+    no_plan: bool = False  # the policy proved that no plan exists (``BatchPolicy.no_plan``): the episode ended there
 
 
 class _Recorder:
@@ -83,6 +84,8 @@ def run_episode(policy: BatchPolicy, world: World, max_steps: int, *, pred_steps
         t0 = time.perf_counter()
         actions = policy.act(env, obs, info)
         times[env.steps] = time.perf_counter() - t0
+        if policy.no_plan:  # no plan brings the team home from here: stop instead of running to the step limit
+            break
         if masked:
             allowed, bad = replace_invalid(actions, info["valid_actions"])
             actions = actions if sequential else allowed
@@ -93,5 +96,6 @@ def run_episode(policy: BatchPolicy, world: World, max_steps: int, *, pred_steps
         done = success or truncated
     soc, makespan = rec.costs()
     paths = rec.paths[: env.steps + 1].copy() if rec.paths is not None else None
+    used = env.steps + int(policy.no_plan)  # the step that found no plan took time too
     return EpisodeRecord(world, max_steps, bool(success), env.steps, soc, makespan, float(info["on_goal"].mean()),
-                         collisions, invalid, times[: env.steps].copy(), paths)
+                         collisions, invalid, times[:used].copy(), paths, bool(policy.no_plan))

@@ -49,12 +49,15 @@ class BatchPolicy(Protocol):
     ``replace_invalid``: whether the runner replaces the actions the observation's valid-action mask forbids by
     stays and counts them (paper 5.2); False for a policy that plans under the collision model itself (the shield,
     the expert's replay), whose "follow the agent ahead" moves that stricter mask forbids. ``observation``: as for
-    ``RankingPolicy``.
+    ``RankingPolicy``. ``no_plan``: True once the policy has proved that no plan brings every agent home from where
+    they stand (a LaCAM search that generated every reachable configuration), so that the runner ends the episode
+    there instead of running on to the step limit.
     """
 
     name: str
     observation: ObservationSpec | None = None
     replace_invalid: bool = True
+    no_plan: bool = False
 
     def reset(self, env: MAPFEnv) -> None:
         """Start a new episode on ``env`` (already reset on its world)."""

@@ -82,6 +82,9 @@ class SearchResult:
     solved: bool
     nodes: int  # configurations generated (each one policy evaluation)
     refined: tuple[int, int] | None = None  # sum of costs before and after ``refine`` (None: not refined)
+    # no plan exists from the start under the collision model: the search generated every configuration reachable
+    # from it (its stack ran dry, never cut by the step limit, the budget or the clock, and no progress rule steered it)
+    exhausted: bool = False
 
 
 class LacamSearch:
@@ -140,6 +143,7 @@ class LacamSearch:
         root = self.node(start, None)
         explored = {start.tobytes(): root}
         stack, best, generated, found, tried = [root], root, 1, None, 0
+        cut = False  # a configuration left with constraints untried because of the step limit
         while stack and generated < max_nodes and tried < STEPS_PER_NODE * max_nodes:
             if deadline is not None and time.perf_counter() >= deadline:
                 break
@@ -148,6 +152,7 @@ class LacamSearch:
                 found = top
                 break
             if not top.tree or top.depth >= self.max_depth:
+                cut = cut or bool(top.tree)
                 stack.pop()
                 continue
             cells = self.successor(top)
@@ -170,7 +175,8 @@ class LacamSearch:
         while end is not None:
             path.append(end.cells)
             end = end.parent
-        return SearchResult(np.stack(path[::-1]), found is not None, generated)
+        exhausted = found is None and not stack and not cut and not self.rules
+        return SearchResult(np.stack(path[::-1]), found is not None, generated, exhausted=exhausted)
 
 
 def lacam(env: MAPFEnv, ranker: RankingPolicy, shield: PibtShield, budget: SearchBudget | int, max_depth: int,
@@ -206,7 +212,7 @@ def native_lacam(env: MAPFEnv, ranker: DistanceRanker, shield: PibtShield, budge
     pcg = state["state"]
     words = np.array([pcg["state"] >> 64, pcg["state"] & _WORD, pcg["inc"] >> 64, pcg["inc"] & _WORD], np.uint64)
     start = env.occ.cells.copy()
-    plan, solved, nodes = _native.lacam_search(
+    plan, solved, nodes, exhausted = _native.lacam_search(
         env.grid.blocked, env.grid.pad, start, np.ascontiguousarray(env.goal_cells, dtype=np.int64),
         env.goal_distances(), np.ascontiguousarray(shield.priority, dtype=np.float64),
         np.ascontiguousarray(shield.base, dtype=np.float64), words, -1 if budget.nodes is None else budget.nodes,
@@ -214,7 +220,7 @@ def native_lacam(env: MAPFEnv, ranker: DistanceRanker, shield: PibtShield, budge
     pcg["state"] = int(words[0]) << 64 | int(words[1])
     bits.state = state
     env.place(start)
-    return SearchResult(np.asarray(plan), bool(solved), int(nodes))
+    return SearchResult(np.asarray(plan), bool(solved), int(nodes), exhausted=bool(exhausted))
 
 
 REFINE_GROUP = 8  # agents replanned together in one round (Li et al. 2021's default neighbourhood size)

@@ -54,7 +54,8 @@ class Searched(BatchPolicy):
     that brings the whole team home within the step limit and ``budget`` (configurations, each ranked by the policy,
     and seconds), refines a plan found with ``refine`` rounds of large neighbourhood search (``planning.lacam.refine``,
     not bounded by the budget's seconds), then follows it (without a solution, its best partial plan, then it
-    stays). The search's and the refinement's time count in the first step's time."""
+    stays; when the search proved that no plan exists, ``no_plan``). The search's and the refinement's time count in
+    the first step's time."""
 
     replace_invalid = False
 
@@ -69,6 +70,7 @@ class Searched(BatchPolicy):
         self.name = name or f"{ranker.name}, LaCAM"
         self.plan: np.ndarray | None = None
         self.nodes = 0
+        self.no_plan = False
 
     @property
     def observation(self) -> ObservationSpec | None:
@@ -79,6 +81,7 @@ class Searched(BatchPolicy):
         self.ranker.reset(env)
         self.shield.reset(env)
         self.plan = None
+        self.no_plan = False
 
     def search(self, env: MAPFEnv) -> SearchResult:
         """LaCAM's first plan (not refined) from where ``env``'s agents stand, within the step limit left and the
@@ -99,6 +102,7 @@ class Searched(BatchPolicy):
         if self.plan is None:
             found = self.plan_for(env)
             self.plan, self.nodes, self._start = found.cells, found.nodes, env.steps
+            self.no_plan = found.exhausted
         t = env.steps - self._start
         if t + 1 >= len(self.plan):
             return np.zeros(env.config.num_agents, dtype=np.int64)

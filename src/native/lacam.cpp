@@ -99,6 +99,7 @@ public:
         remember(root);
         std::vector<int64_t> stack{root};
         int64_t best = root, generated = 1, found = -1, tried = 0;
+        bool cut = false;  // a configuration left with constraints untried because of the step limit
         while (!stack.empty() && (!bounded || (generated < p_.max_nodes && tried < p_.steps_per_node * p_.max_nodes))) {
             if (timed && Clock::now() >= deadline) break;
             const int64_t id = stack.back();
@@ -108,6 +109,7 @@ public:
                 break;
             }
             if (top.next == top.tree.size() || top.depth >= p_.max_depth) {
+                cut = cut || top.next < top.tree.size();
                 stack.pop_back();
                 continue;
             }
@@ -125,7 +127,9 @@ public:
             stack.push_back(child);
             if (nodes_[child].home > nodes_[best].home) best = child;
         }
-        return result(found >= 0 ? found : best, found >= 0, generated);
+        LacamResult r = result(found >= 0 ? found : best, found >= 0, generated);
+        r.exhausted = found < 0 && stack.empty() && !cut;
+        return r;
     }
 
 private:

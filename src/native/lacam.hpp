@@ -39,6 +39,8 @@ struct LacamResult {
     int64_t steps = 0;          // configuration with the most agents on their goals
     bool solved = false;
     int64_t nodes = 0;          // configurations generated, the start included
+    bool exhausted = false;     // no plan exists: every configuration reachable from the start was generated
+                                // (the stack ran dry, and never because of the step limit, the budget or the clock)
 };
 
 // Searches within the problem's bounds; `rng` is the ranker's generator, left as the Python search leaves it.

@@ -319,7 +319,7 @@ nb::tuple lacam_search_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int
     nb::capsule owner(data, [](void* q) noexcept { delete static_cast<std::vector<int64_t>*>(q); });
     size_t shape[2] = {static_cast<size_t>(r.steps + 1), static_cast<size_t>(n)};
     nb::ndarray<nb::numpy, int64_t, nb::ndim<2>> arr(data->data(), 2, shape, owner);
-    return nb::make_tuple(arr, r.solved, r.nodes);
+    return nb::make_tuple(arr, r.solved, r.nodes, r.exhausted);
 }
 
 }  // namespace

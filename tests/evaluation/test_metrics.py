@@ -110,6 +110,23 @@ def test_replace_invalid_keeps_valid_actions():
     assert actions.tolist() == [0, 0] and bad == 2
 
 
+def test_an_episode_with_no_plan_ends_at_once_and_says_so():
+    """The search proves that two agents walled into a two-cell strip can never swap: the runner ends the episode at
+    its first step (not at the step limit), and the episode fails with ``no_plan``, which the cell counts."""
+    from primalctl.planning.lacam import SearchBudget
+    from primalctl.planning.shield import DistanceRanker
+    from primalctl.planning.shielded import Searched
+
+    stuck = World(np.array([[False, False]]), np.array([[0, 0], [0, 1]]), np.array([[0, 1], [0, 0]]))
+    rec = run_episode(Searched(DistanceRanker(0), SearchBudget(2000)), stuck, 256)
+    assert rec.no_plan and not rec.success and rec.steps == 0 and len(rec.step_times) == 1
+    m = episode_metrics(rec)
+    assert m.no_plan and m.episode_length == 256
+    solvable = run_episode(Searched(DistanceRanker(0), SearchBudget(2000)), corridor_world(), 256)
+    assert solvable.success and not solvable.no_plan
+    assert aggregate([m, episode_metrics(solvable)])["no_plan_episodes"] == 1
+
+
 def test_runner_costs_match_the_path_validators_costs():
     w = random_world(np.random.default_rng(4), 2, 12, 0.2, 10)
     rec = run_episode(ShortestPathBaseline(), w, 60, keep_paths=True)

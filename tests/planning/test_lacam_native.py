@@ -115,3 +115,23 @@ def test_the_native_loop_refuses_a_shield_not_reset():
     env, ranker, _ = started(random_world(np.random.default_rng([2, 0]), 2, 8, 0.2, 12))
     with pytest.raises(RuntimeError, match=r"call shield.reset\(env\) before a search"):
         lacam(env, ranker, PibtShield(0), 100, 256)
+
+
+def test_a_search_that_runs_dry_proves_that_no_plan_exists():
+    """Two agents that must swap in a walled-off strip, beside two more in a small room: the search generates every
+    reachable configuration and none is a solution, so both loops report ``exhausted``. A search whose stack runs dry
+    only because the step limit cut it off (a goal four steps away, a limit of two) proves nothing."""
+    obstacles = np.ones((4, 3), bool)
+    obstacles[:2] = False
+    obstacles[3, :2] = False
+    world = World(obstacles, np.array([[0, 0], [1, 2], [3, 0], [3, 1]]), np.array([[1, 2], [0, 0], [3, 1], [3, 0]]))
+    python, native, _, _ = both(world, SearchBudget(10_000))
+    assert not python.solved and python.exhausted and python.nodes < 10_000
+    assert (native.solved, native.exhausted, native.nodes) == (False, True, python.nodes)
+    far = World(np.zeros((1, 5), bool), np.array([[0, 0]]), np.array([[0, 4]]))
+    python, native, _, _ = both(far, SearchBudget(10_000), max_depth=2)
+    assert not python.solved and not python.exhausted and not native.exhausted
+    python, native, _, _ = both(far, SearchBudget(10_000), max_depth=4)
+    assert python.solved and native.solved and not native.exhausted
+    budget, _, _, _ = both(room_and_a_swap(), SearchBudget(50))  # the budget ended it: no proof either
+    assert not budget.solved and not budget.exhausted
