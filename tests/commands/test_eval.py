@@ -494,9 +494,12 @@ def test_a_config_file_sets_the_inference_flags_override_it_and_the_written_one_
     ok(runner.invoke(app, ["eval", "--config", tmp_path / "b" / "inference.yaml", *worlds, "--out", tmp_path / "c"]))
     assert (tmp_path / "c" / "inference.yaml").read_text() == overridden
     def plans(run):  # every column but the time per step
-        return [line.rsplit(",", 1)[0] for line in (tmp_path / run / "episodes.csv").read_text().splitlines()]
+        import csv
 
-    assert plans("c") == plans("b") and len(plans("b")) == 4
+        with open(tmp_path / run / "episodes.csv") as f:
+            return [{k: v for k, v in row.items() if k != "mean_step_time_ms"} for row in csv.DictReader(f)]
+
+    assert plans("c") == plans("b") and len(plans("b")) == 3  # three episodes
 
 
 @pytest.mark.parametrize("text, fragment", [
