@@ -538,7 +538,7 @@ def test_shipped_recipes_load():
     from primalctl.shipped import DEFAULT_RECIPES, RECIPES_DIR, SHIPPED_DIR
 
     configs = sorted(p for p in RECIPES_DIR.glob("*.yaml") if p.stem != "primal")
-    assert len(configs) == 16  # the recipes of the shipped models (docs/results.md) and their later legs
+    assert len(configs) == 15  # the recipes of the shipped models (docs/results.md) and their later legs
     for path in configs:
         cfg = load_yaml(TrainConfig, path)
         assert cfg.il_mode == "dagger" and cfg.model.preset == "small"
