@@ -54,7 +54,8 @@ def test_a_maps_step_limit_grows_with_its_longest_path():
     maze = build_cells(WorldRequest(map=Path("maze-33x33"), agents=4, episodes=1))[0][0].cell
     warehouse = build_cells(WorldRequest(map=Path("warehouse-48x32"), agents=4, episodes=1))[0][0].cell
     assert (maze.max_steps, warehouse.max_steps) == (1192, 256)
-    assert build_cells(WorldRequest(map=Path("maze-33x33"), agents=4, episodes=1, max_steps=300))[0][0].cell.max_steps == 300
+    given = build_cells(WorldRequest(map=Path("maze-33x33"), agents=4, episodes=1, max_steps=300))[0][0].cell
+    assert given.max_steps == 300  # --max-steps still overrides it
 
 
 def test_world_fit_for_a_thousand_agents():

@@ -193,8 +193,8 @@ def test_deadlock_detection_looks_two_to_four_configurations_back_among_the_same
 
 
 def test_the_warehouse_aisles_are_passed_with_the_clear_case():
-    """The shipped warehouse's one-cell aisles with 100 agents (eval's fifth placement of seed 777): PIBT's swap with its
-    clear case lets agents pass in the aisles, and LaCAM finds a plan within a few hundred configurations, where
+    """The shipped warehouse's one-cell aisles with 100 agents (eval's second placement of seed 777): PIBT's swap with
+    its clear case lets agents pass in the aisles, and LaCAM finds a plan within a few hundred configurations, where
     without the clear case it found none in 200,000 (and LaCAM3 without it fails as well)."""
     from pathlib import Path
 
