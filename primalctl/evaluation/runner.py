@@ -1,11 +1,11 @@
 """One evaluation episode: a team policy on a world until every agent is on its goal or the step limit.
 
 Per step the runner times ``policy.act`` (and ends the episode where the policy proves that no plan exists),
-replaces actions the valid-action mask forbids by stay and counts them (paper 5.2; skipped for policies with ``replace_invalid = False``; under ``sequential``, PRIMAL's
-protocol, only counted: the environment refuses them as it steps the agents in turn), counts the moves the
-collision model refused, and keeps each agent's last step off its goal, so the sum of costs needs no
-stored trajectory. Trajectories (T+1, N, D) are kept on request (for --save-paths and --animate); the
-environment refuses colliding moves, so a recorded trajectory is always legal.
+replaces actions the valid-action mask forbids by stay and counts them (paper 5.2; skipped for policies with
+``replace_invalid = False``; under ``sequential``, PRIMAL's protocol, only counted: the environment refuses them as
+it steps the agents in turn), counts the moves the collision model refused, and keeps each agent's last step off
+its goal, so the sum of costs needs no stored trajectory. Trajectories (T+1, N, D) are kept on request (for
+--save-paths and --animate); the environment refuses colliding moves, so a recorded trajectory is always legal.
 """
 
 from __future__ import annotations
