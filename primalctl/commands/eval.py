@@ -198,9 +198,10 @@ def eval_cmd(
     console.print(results_table(result, f"primalctl eval: {built.name}"))
     no_plan = sum(c.summary.get("no_plan_episodes", 0) for c in result.cells)
     if no_plan:
-        console.print(f"{no_plan} episode{'s have' if no_plan != 1 else ' has'} no plan under the collision model "
+        many = no_plan != 1
+        console.print(f"{no_plan} episode{'s have' if many else ' has'} no plan under the collision model "
                       "(LaCAM generated every configuration reachable from the start; docs/collision-model.md): "
-                      "counted as failures, ended at once (episodes.csv: no_plan)")
+                      f"counted as {'failures' if many else 'a failure'}, ended at once (episodes.csv: no_plan)")
     for path in [write_yaml(factory, out / "inference.yaml"), *_write_outputs(result, out, built.name, save_paths,
                                                                              animate)]:
         console.print(f"wrote {path}")

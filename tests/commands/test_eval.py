@@ -514,3 +514,19 @@ def test_a_bad_config_file_is_one_line_and_leaves_nothing(tmp_path, text, fragme
     res = runner.invoke(app, ["eval", "--config", config, "--size", "6", "--agents", "2", "--out", tmp_path / "out"])
     one_line_error(res, fragment)
     assert not (tmp_path / "out").exists()
+
+
+def test_eval_says_when_a_world_has_no_plan_and_ends_it_at_once(tmp_path):
+    """Two agents on a strip of two cells must swap, which the collision model forbids: LaCAM proves that no plan
+    exists, and eval says so, ends the episode at its first step and marks it in episodes.csv."""
+    (tmp_path / "strip.map").write_text("type octile\nheight 1\nwidth 2\nmap\n..\n")
+    (tmp_path / "strip.scen").write_text("version 1\n0\tstrip.map\t2\t1\t0\t0\t1\t0\t1\n"
+                                         "0\tstrip.map\t2\t1\t1\t0\t0\t0\t1\n")
+    res = runner.invoke(app, ["eval", "--map", str(tmp_path / "strip.map"), "--scen", str(tmp_path / "strip.scen"),
+                              "--agents", "2", "--policy", "pibt", "--out", str(tmp_path / "out")])
+    ok(res)
+    assert "1 episode has no plan under the collision model" in " ".join(res.output.split())
+    row = (tmp_path / "out" / "episodes.csv").read_text().splitlines()[1]
+    assert row.endswith(",True") and ",False," in row  # not solved, and no plan
+    cell = json.loads((tmp_path / "out" / "results.json").read_text())[0]
+    assert cell["no_plan_episodes"] == 1 and cell["success_rate"] == 0.0
