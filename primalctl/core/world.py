@@ -31,17 +31,16 @@ def step_limit(shape: tuple[int, ...] | list[int]) -> int:
     return limit
 
 
-def longest_shortest_path(obstacles: np.ndarray) -> int:
+def longest_shortest_path(grid: PaddedGrid) -> int:
     """The longest shortest path between two free cells of one connected component (the grid's diameter), by a
     double sweep per component (a breadth-first search from any cell, then from the farthest cell it found): exact
-    on trees (a maze), a lower bound elsewhere, and never shorter than a straight corridor across the grid. The
-    largest components come first, and a component of k cells, which holds no path longer than k - 1, ends it."""
-    grid = PaddedGrid(np.asarray(obstacles, dtype=bool), 1)
+    on trees (a maze), a lower bound elsewhere. The largest components come first, and a component of k cells,
+    which holds no path longer than k - 1, ends it. Reads the grid's cached components (``PaddedGrid.components``)."""
     labels = grid.components().ravel()
     free = labels >= 0
     if not free.any():
         return 0
-    ids, first, sizes = np.unique(labels[free], return_index=True, return_counts=True)
+    _, first, sizes = np.unique(labels[free], return_index=True, return_counts=True)
     firsts = np.flatnonzero(free)[first]
     best = 0
     for k in np.argsort(-sizes, kind="stable"):
@@ -55,15 +54,15 @@ def longest_shortest_path(obstacles: np.ndarray) -> int:
     return best
 
 
-def map_step_limit(obstacles: np.ndarray) -> int:
-    """The step limit of a map's episodes (``eval --map``): ``step_limit`` of its shape, scaled by how much longer its
-    longest shortest path is than that of the empty world of its shape (never below ``step_limit``). An open map
-    keeps PRIMAL's limit; a maze, whose corridors wind, gets as many more steps as its paths are longer (the shipped
-    33x33 maze: 298 steps against 64 across, so 1,192 steps, not 256)."""
-    shape = np.asarray(obstacles).shape
+def map_step_limit(grid: PaddedGrid) -> int:
+    """The step limit of a map's episodes (``eval --map``; ``grid``: the map's ``World.padded()``): ``step_limit`` of
+    its shape, scaled by how much longer its longest shortest path is than that of the empty world of its shape (never
+    below ``step_limit``). An open map keeps PRIMAL's limit; a maze, whose corridors wind, gets as many more steps as
+    its paths are longer (the shipped 33x33 maze: 298 steps against 64 across, so 1,192 steps, not 256)."""
+    shape = grid.obstacles.shape
     limit = step_limit(shape)
     diameter = sum(int(s) - 1 for s in shape)
-    return max(limit, -(-limit * longest_shortest_path(obstacles) // max(diameter, 1)))
+    return max(limit, -(-limit * longest_shortest_path(grid) // max(diameter, 1)))
 
 
 def _fmt(cell: np.ndarray) -> str:

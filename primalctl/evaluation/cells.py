@@ -82,7 +82,7 @@ def map_cell(map_file: Path, scen: Path | None, agents: int, episodes: int, seed
     worlds = [load_world_from_files(map_file, scen, agents=agents, rng=np.random.default_rng([seed, k]))
               for k in range(count)]
     w = worlds[0]
-    cell = Cell(w.dim, w.shape, round(w.density, 4), w.num_agents, max_steps or map_step_limit(w.obstacles), "map",
+    cell = Cell(w.dim, w.shape, round(w.density, 4), w.num_agents, max_steps or map_step_limit(w.padded()), "map",
                 map_file.name)
     return CellWorlds(cell, worlds)
 

@@ -40,17 +40,18 @@ def test_a_maps_step_limit_grows_with_its_longest_path():
     from pathlib import Path
 
     from primalctl.core.ascii import world_from_ascii
+    from primalctl.core.grid import PaddedGrid
     from primalctl.core.world import longest_shortest_path, map_step_limit
 
-    assert longest_shortest_path(np.zeros((10, 20), bool)) == 9 + 19
+    assert longest_shortest_path(PaddedGrid(np.zeros((10, 20), bool), 1)) == 9 + 19
     snake = world_from_ascii("....\n###.\n....\n.###\n....").obstacles  # one corridor of 14 cells
-    assert longest_shortest_path(snake) == 13
+    assert longest_shortest_path(PaddedGrid(snake, 1)) == 13
     walled = np.zeros((5, 30), bool)
     walled[:, 3] = True  # two components: 5x3 (diameter 6) and 5x26 (diameter 29)
-    assert longest_shortest_path(walled) == 29
-    assert longest_shortest_path(np.ones((3, 3), bool)) == 0
-    assert map_step_limit(np.zeros((40, 40), bool)) == 256 == step_limit((40, 40))
-    assert map_step_limit(snake) == -(-256 * 13 // 7)
+    assert longest_shortest_path(PaddedGrid(walled, 1)) == 29
+    assert longest_shortest_path(PaddedGrid(np.ones((3, 3), bool), 1)) == 0
+    assert map_step_limit(PaddedGrid(np.zeros((40, 40), bool), 1)) == 256 == step_limit((40, 40))
+    assert map_step_limit(PaddedGrid(snake, 1)) == -(-256 * 13 // 7)
     maze = build_cells(WorldRequest(map=Path("maze-33x33"), agents=4, episodes=1))[0][0].cell
     warehouse = build_cells(WorldRequest(map=Path("warehouse-48x32"), agents=4, episodes=1))[0][0].cell
     assert (maze.max_steps, warehouse.max_steps) == (1192, 256)
