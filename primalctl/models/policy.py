@@ -92,6 +92,16 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
         """Continue from a recurrent state given by ``memory()``."""
         self.state = memory
 
+    @torch.inference_mode()
+    def remember(self, env: MAPFEnv) -> None:
+        """The recurrent state ``preferences`` would leave, without ranking; PRIMALc's prediction phase draws from
+        the episode's random stream, which is put back where it was, so later draws are those of a search that
+        kept every configuration's state."""
+        stream = self.actor.generator.get_state()
+        _, _, _, out = self.actor.forward([env], self.state)
+        self.state = out.state
+        self.actor.generator.set_state(stream)
+
 
 @dataclass(frozen=True)
 class Acting:

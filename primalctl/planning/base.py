@@ -21,7 +21,8 @@ class RankingPolicy(Protocol):
 
     ``observation``: the spec the policy needs its environment to observe with (None: any; a trained network: its
     own). ``observes``: False for a policy that reads only where the agents stand, so that a search skips building
-    observations for it. ``memory``/``recall``: the recurrent state a search keeps per configuration (None: none).
+    observations for it. ``memory``/``recall``: the recurrent state a search keeps per configuration (None: none);
+    ``remember``: that state advanced without ranking, for a configuration whose state the search did not keep.
     """
 
     name: str
@@ -41,6 +42,12 @@ class RankingPolicy(Protocol):
 
     def recall(self, memory: Any) -> None:
         """Continue from a state that ``memory()`` returned (nothing to do without one)."""
+
+    def remember(self, env: MAPFEnv) -> None:
+        """Advance the recurrent state as ``preferences`` would from where ``env``'s agents stand, without drawing
+        from any random stream that ``preferences`` draws from (a search recomputes a configuration's memory that
+        it did not keep, ``planning.lacam``). Default: ``preferences``, its ranks discarded."""
+        self.preferences(env, None, None)
 
 
 class BatchPolicy(Protocol):

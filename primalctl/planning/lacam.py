@@ -21,7 +21,10 @@ the reference, and searches with any other ranker (a network's) or rule run in i
 
 A ranking policy takes part through ``preferences(env, obs, info)`` and, when it has memory (a recurrent network),
 ``memory()`` / ``recall(memory)``: each node keeps the memory its policy had after seeing it, and its successors
-start from there. The search places the environment at each configuration to observe it and leaves it at the start.
+start from there. Where a path's memories would outgrow ``MEMORY_BUDGET`` (a network's, for thousands of agents),
+only every k-th node along it keeps its own, and ``remember`` recomputes the others' from there when the search needs
+them again: the same plans in bounded memory. The search places the environment at each configuration to observe it
+and leaves it at the start.
 """
 
 from __future__ import annotations
@@ -39,6 +42,22 @@ from primalctl.core.env import MAPFEnv
 from primalctl.planning.base import RankingPolicy
 from primalctl.planning.rules import ProgressRule
 from primalctl.planning.shield import DistanceRanker, PibtShield, constrained_actions, next_priority
+
+# bytes of recurrent memory the configurations of one path of the longest allowed depth may keep: a network's
+# memory (an LSTM state per agent) is 10 MB for 10,000 agents, and a search of 1,000 configurations would keep
+# 10 GB; beyond the budget only every k-th configuration along a path keeps it, and the others' are recomputed
+# from there when the search comes back to them (checkpointing, as reverse-mode differentiation of long computations
+# keeps only some of their states: Griewank 1992)
+MEMORY_BUDGET = 1 << 30
+_DROPPED = object()  # a configuration's memory let go (``LacamSearch.memory_of``)
+
+
+def _nbytes(memory: Any) -> int:
+    """Bytes of a ranker's memory: its arrays' and tensors' (a tuple of them, an LSTM's (h, c)), 0 for None."""
+    if isinstance(memory, (tuple, list)):
+        return sum(_nbytes(m) for m in memory)
+    return int(getattr(memory, "nbytes", 0) or 0)
+
 
 STEPS_PER_NODE = 10  # search steps allowed per configuration of the budget (most steps generate none)
 LACAM_NODES = 2000  # configurations a search may generate unless its budget says otherwise (eval's --lacam-nodes)
@@ -98,19 +117,49 @@ class LacamSearch:
         self.goals = env.goal_cells
         self.offsets, self.blocked = env.grid.action_offsets(), env.grid.blocked.ravel()
         self.initial = ranker.memory()
+        self.stride = 1  # every stride-th configuration along a path keeps its memory (set by the root)
+        self.recomputed = 0  # configurations whose memory was recomputed
 
-    def node(self, cells: np.ndarray, parent: _Node | None) -> _Node:
-        """A configuration seen by the policy, its memory carried on from the parent's."""
+    def _place(self, cells: np.ndarray) -> None:
         if self.ranker.observes:
             self.env.place(cells)
         else:  # a ranker that needs only who stands where (``DistanceRanker``)
             self.env.occ.place(cells)
-        self.ranker.recall(parent.memory if parent else self.initial)
+
+    def node(self, cells: np.ndarray, parent: _Node | None) -> _Node:
+        """A configuration seen by the policy, its memory carried on from the parent's. The parent's memory is then
+        let go unless its depth is a multiple of ``stride`` (``memory_of`` recomputes it when it is needed again)."""
+        memory = self.memory_of(parent) if parent else self.initial
+        self._place(cells)
+        self.ranker.recall(memory)
         prefs = np.asarray(self.ranker.preferences(self.env, None, None), dtype=np.int64)
         memory = self.ranker.memory()
         priority = next_priority(parent.priority if parent else self.shield.priority, self.shield.base,
                                  cells == self.goals)
+        if parent is None:  # the stride that keeps one path's memories within MEMORY_BUDGET
+            self.stride = max(1, -(-self.max_depth * _nbytes(memory) // MEMORY_BUDGET))
+        elif parent.depth % self.stride:
+            parent.memory = _DROPPED
         return _Node(cells, parent, parent.depth + 1 if parent else 0, priority, prefs, memory)
+
+    def memory_of(self, node: _Node) -> Any:
+        """``node``'s memory: kept, or recomputed from its nearest ancestor that kept one (``remember`` along the
+        parent links, as ``node`` first computed it) and kept until it next has a child."""
+        if node.memory is not _DROPPED:
+            return node.memory
+        chain = []
+        while node.memory is _DROPPED:
+            chain.append(node)
+            node = node.parent
+        memory = node.memory
+        for on in reversed(chain):
+            self._place(on.cells)
+            self.ranker.recall(memory)
+            self.ranker.remember(self.env)
+            memory = self.ranker.memory()
+        self.recomputed += len(chain)
+        chain[0].memory = memory
+        return memory
 
     def successor(self, top: _Node) -> np.ndarray | None:
         """The configuration PIBT reaches from ``top`` under its next constraint (None: that constraint admits none);

@@ -132,6 +132,9 @@ class DistanceGuided(RankingPolicy):
     def recall(self, memory: Any) -> None:
         self.ranker.recall(memory)
 
+    def remember(self, env: MAPFEnv) -> None:
+        self.ranker.remember(env)
+
     def reset(self, env: MAPFEnv) -> None:
         self.ranker.reset(env)
 
