@@ -92,6 +92,10 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
         """Continue from a recurrent state given by ``memory()``."""
         self.state = memory
 
+    def memory_bytes(self) -> int:
+        """Bytes of the recurrent state (the LSTM's h and c for every agent)."""
+        return 0 if self.state is None else sum(t.nelement() * t.element_size() for t in self.state)
+
     @torch.inference_mode()
     def remember(self, env: MAPFEnv) -> None:
         """The recurrent state ``preferences`` would leave, without ranking; PRIMALc's prediction phase draws from

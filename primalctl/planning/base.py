@@ -22,7 +22,8 @@ class RankingPolicy(Protocol):
     ``observation``: the spec the policy needs its environment to observe with (None: any; a trained network: its
     own). ``observes``: False for a policy that reads only where the agents stand, so that a search skips building
     observations for it. ``memory``/``recall``: the recurrent state a search keeps per configuration (None: none);
-    ``remember``: that state advanced without ranking, for a configuration whose state the search did not keep.
+    ``remember``: that state advanced without ranking, for a configuration whose state the search did not keep;
+    ``memory_bytes``: what one such state holds.
     """
 
     name: str
@@ -42,6 +43,10 @@ class RankingPolicy(Protocol):
 
     def recall(self, memory: Any) -> None:
         """Continue from a state that ``memory()`` returned (nothing to do without one)."""
+
+    def memory_bytes(self) -> int:
+        """Bytes that one ``memory()`` holds (0: none), so that a search knows what keeping it costs."""
+        return 0
 
     def remember(self, env: MAPFEnv) -> None:
         """Advance the recurrent state as ``preferences`` would from where ``env``'s agents stand, without drawing

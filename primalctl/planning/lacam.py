@@ -52,13 +52,6 @@ MEMORY_BUDGET = 1 << 30
 _DROPPED = object()  # a configuration's memory let go (``LacamSearch.memory_of``)
 
 
-def _nbytes(memory: Any) -> int:
-    """Bytes of a ranker's memory: its arrays' and tensors' (a tuple of them, an LSTM's (h, c)), 0 for None."""
-    if isinstance(memory, (tuple, list)):
-        return sum(_nbytes(m) for m in memory)
-    return int(getattr(memory, "nbytes", 0) or 0)
-
-
 STEPS_PER_NODE = 10  # search steps allowed per configuration of the budget (most steps generate none)
 LACAM_NODES = 2000  # configurations a search may generate unless its budget says otherwise (eval's --lacam-nodes)
 
@@ -137,7 +130,7 @@ class LacamSearch:
         priority = next_priority(parent.priority if parent else self.shield.priority, self.shield.base,
                                  cells == self.goals)
         if parent is None:  # the stride that keeps one path's memories within MEMORY_BUDGET
-            self.stride = max(1, -(-self.max_depth * _nbytes(memory) // MEMORY_BUDGET))
+            self.stride = max(1, -(-self.max_depth * self.ranker.memory_bytes() // MEMORY_BUDGET))
         elif parent.depth % self.stride:
             parent.memory = _DROPPED
         return _Node(cells, parent, parent.depth + 1 if parent else 0, priority, prefs, memory)

@@ -132,6 +132,9 @@ class DistanceGuided(RankingPolicy):
     def recall(self, memory: Any) -> None:
         self.ranker.recall(memory)
 
+    def memory_bytes(self) -> int:
+        return self.ranker.memory_bytes()
+
     def remember(self, env: MAPFEnv) -> None:
         self.ranker.remember(env)
 
