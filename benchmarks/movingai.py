@@ -7,7 +7,9 @@ For every ``NAME.map`` in DIR with a ``NAME-random-1.scen`` beside it and every 
 holds, it runs ``primalctl eval --map --scen --agents N`` once per ``--eval`` entry (a name and the options of
 that policy; the step limit is ``--max-steps``, 2048 by default, so that no instance fails on a step limit
 made for PRIMAL's random worlds), and the classical solver on the same instance, then prints a table and writes
-one CSV row per instance and solver: solved, sum of costs, makespan, seconds.
+one CSV row per instance and solver: solved, sum of costs, makespan, seconds (the whole command: for primalctl,
+Python's start, the imports and the plots included) and plan_seconds (the search and refinement alone, eval's
+``mean_planning_time_s``; LaCAM's own ``comp_time``), and each policy's median planning time over LaCAM's.
 
 The classical solver is not part of this repository and nothing here fetches or builds it: ``--lacam`` points
 at the binary of Kei18/lacam3 (``main``; run with ``--no-star``, its first solution, and ``-t`` seconds; with
@@ -24,6 +26,7 @@ import csv
 import json
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -51,6 +54,7 @@ def run_primalctl(map_file: Path, scen: Path, agents: int, options: list[str], m
     solved = cell["success_rate"] == 1.0
     return {"solved": solved, "sum_of_costs": cell["mean_sum_of_costs"] if solved else None,
             "makespan": cell["mean_makespan_successful"], "seconds": round(seconds, 2),
+            "plan_seconds": round(cell["mean_planning_time_s"], 3),
             "lb_sum": cell["mean_lb_sum"], "on_goal": cell["mean_on_goal_fraction"], "policy": cell["policy"]}
 
 
@@ -67,6 +71,7 @@ def run_lacam(binary: Path, map_file: Path, scen: Path, agents: int, time_limit:
     solved = fields.get("solved") == "1"
     return {"solved": solved, "sum_of_costs": int(fields["soc"]) if solved else None,
             "makespan": int(fields["makespan"]) if solved else None, "seconds": round(seconds, 2),
+            "plan_seconds": int(fields["comp_time"]) / 1000 if "comp_time" in fields else None,
             "lb_sum": int(fields["soc_lb"]) if "soc_lb" in fields else None, "on_goal": None,
             "policy": "LaCAM*" if star else "LaCAM"}
 
@@ -108,6 +113,14 @@ def main() -> None:
         writer.writeheader()
         writer.writerows(rows)
     print(f"wrote {args.out}")
+    for name, _ in evals:  # planning time against LaCAM's, on the instances both solved
+        lacam = {(r["map"], r["agents"]): r["plan_seconds"] for r in rows
+                 if r["solver"] == "LaCAM" and r["solved"] and r["plan_seconds"] is not None}
+        ratios = [r["plan_seconds"] / max(lacam[r["map"], r["agents"]], 1e-3) for r in rows
+                  if r["solver"] == name and r["solved"] and (r["map"], r["agents"]) in lacam]
+        if ratios:
+            print(f"{name}: planning time a median {statistics.median(ratios):.2f} times LaCAM's "
+                  f"({min(ratios):.2f}-{max(ratios):.2f}, {len(ratios)} instances both solved)")
 
 
 if __name__ == "__main__":
