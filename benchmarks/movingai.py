@@ -8,8 +8,9 @@ holds, it runs ``primalctl eval --map --scen --agents N`` once per ``--eval`` en
 that policy; the step limit is ``--max-steps``, 2048 by default, so that no instance fails on a step limit
 made for PRIMAL's random worlds), and the classical solver on the same instance, then prints a table and writes
 one CSV row per instance and solver: solved, sum of costs, makespan, seconds (the whole command: for primalctl,
-Python's start, the imports and the plots included) and plan_seconds (the search and refinement alone, eval's
-``mean_planning_time_s``; LaCAM's own ``comp_time``), and each policy's median planning time over LaCAM's.
+Python's start and the imports included; it runs with ``--no-plots``, as it reads only results.json) and
+plan_seconds (the search and refinement alone, eval's ``mean_planning_time_s``; LaCAM's own ``comp_time``), and
+each policy's median planning time over LaCAM's.
 
 The classical solver is not part of this repository and nothing here fetches or builds it: ``--lacam`` points
 at the binary of Kei18/lacam3 (``main``; run with ``--no-star``, its first solution, and ``-t`` seconds; with
@@ -45,7 +46,7 @@ def run_primalctl(map_file: Path, scen: Path, agents: int, options: list[str], m
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         cmd = [exe, "eval", "--map", str(map_file), "--scen", str(scen), "--agents", str(agents), "--max-steps",
-               str(max_steps), *options, "--out", tmp]
+               str(max_steps), "--no-plots", *options, "--out", tmp]
         done = subprocess.run(cmd, capture_output=True, text=True)
         seconds = time.perf_counter() - t0
         if done.returncode != 0:

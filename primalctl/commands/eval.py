@@ -33,12 +33,16 @@ def _run(spec, policy, out: Path):
     return result, journal
 
 
-def _write_outputs(result, out: Path, policy_name: str, save_paths: Path | None, animate: int) -> list[Path]:
+def _write_outputs(result, out: Path, policy_name: str, save_paths: Path | None, animate: int,
+                   plots: bool = True) -> list[Path]:
     from primalctl.evaluation import report
-    from primalctl.evaluation.plots import write_plots
 
     written = [report.write_json(result, out / "results.json"), report.write_csv(result, out / "results.csv"),
-               report.write_episodes_csv(result, out / "episodes.csv"), *write_plots(result, out, policy_name)]
+               report.write_episodes_csv(result, out / "episodes.csv")]
+    if plots:  # matplotlib's import and two figures: most of a small instance's command (docs/results.md, MovingAI)
+        from primalctl.evaluation.plots import write_plots
+
+        written += write_plots(result, out, policy_name)
     if save_paths is not None:
         written.append(report.save_paths(result, save_paths, policy_name))
     if animate:
@@ -135,6 +139,8 @@ def eval_cmd(
     out: Annotated[Path, _opt("Folder for results and plots.", OUTPUT, "--out", "-o")] = Path("eval-out"),
     save_paths: Annotated[Path | None, _opt("Write every episode's trajectories to this paths file.", OUTPUT)] = None,
     animate: Annotated[int, _opt("Write DIR/animation.gif of the first K episodes.", OUTPUT)] = 0,
+    plots: Annotated[bool, _opt("Write DIR/success.png and episode_length.png (--no-plots: skip them and "
+                                "matplotlib, about a second per command).", OUTPUT, "--plots/--no-plots")] = True,
     device: Annotated[str | None, _opt("auto, cpu or cuda (for the model). \\[default: auto]", RUN)] = None,
     bf16: Annotated[bool | None, _opt("Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs). "
                                       "\\[default: off]", RUN, "--bf16/--no-bf16")] = None,
@@ -151,9 +157,9 @@ def eval_cmd(
     --checkpoint chooses another; `--policy pibt` is the shield without a network.
 
     Writes a table, DIR/results.json (a list of cells), results.csv, episodes.csv, inference.yaml (every inference
-    option, which --config reads back) and plots (success.png, episode_length.png); PRIMAL's published success
-    appears beside the cells it covers. Each finished cell is kept in DIR/.partial until the end: rerun a killed
-    evaluation with the same command to resume it.
+    option, which --config reads back) and plots (success.png, episode_length.png; --no-plots skips them); PRIMAL's
+    published success appears beside the cells it covers. Each finished cell is kept in DIR/.partial until the end:
+    rerun a killed evaluation with the same command to resume it.
     """
     from primalctl.core.collision import COLLISION_SYSTEMS
     from primalctl.evaluation.baseline import BaselineSpec
@@ -203,6 +209,6 @@ def eval_cmd(
                       "(LaCAM generated every configuration reachable from the start; docs/collision-model.md): "
                       f"counted as {'failures' if many else 'a failure'}, ended at once (episodes.csv: no_plan)")
     for path in [write_yaml(factory, out / "inference.yaml"), *_write_outputs(result, out, built.name, save_paths,
-                                                                             animate)]:
+                                                                             animate, plots)]:
         console.print(f"wrote {path}")
     journal.clear()

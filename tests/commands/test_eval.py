@@ -58,6 +58,14 @@ def test_tiny_world_writes_table_json_csv_plots_paths_and_gif(tmp_path):
     assert gif.format == "GIF" and gif.n_frames > 2
 
 
+def test_no_plots_writes_the_results_without_the_figures(tmp_path):
+    out = tmp_path / "out"
+    res = ok(run_eval("--size", 10, "--density", 0.1, "--agents", 4, "--episodes", 2, "--out", out, "--no-plots"))
+    assert json.loads((out / "results.json").read_text())[0]["episodes"] == 2
+    assert (out / "episodes.csv").is_file() and "png" not in res.output
+    assert not list(out.glob("*.png"))
+
+
 def test_3d_world_and_animation(tmp_path):
     out = tmp_path / "o3"
     ok(run_eval("--dim", 3, "--size", 5, "--density", 0.1, "--agents", 3, "--episodes", 1, "--max-steps", 12,
