@@ -16,26 +16,31 @@ from primalctl.planning.shield import DistanceRanker
 from primalctl.planning.shielded import Searched
 
 
+def plan_stages(world, max_steps: int, rounds: int = LACAM_REFINE) -> dict[str, Any]:
+    """eval --policy pibt's planning of one world, its stages timed apart: the environment's reset with the distance
+    maps, LaCAM's search, the refinement (and the search's configurations and steps, the sums of costs)."""
+    env = MAPFEnv(world=world, max_steps=max_steps, copy_obs=False)
+    t0 = time.perf_counter()
+    env.reset(options={"world": world})
+    env.goal_distances()
+    t1 = time.perf_counter()
+    stage = Searched(DistanceRanker(), SearchBudget(LACAM_NODES), rounds)  # eval's --policy pibt search
+    stage.reset(env)
+    found = stage.search(env)
+    t2 = time.perf_counter()
+    refined = stage.refined(env, found)
+    t3 = time.perf_counter()
+    before, after = refined.refined or (1, 1)
+    return {"reset_s": t1 - t0, "search_s": t2 - t1, "refine_s": t3 - t2, "solved": found.solved,
+            "nodes": found.nodes, "steps": len(found.cells) - 1, "soc_before": before, "soc_after": after,
+            "refined_soc": after / before}
+
+
 def plan_case(agents: int, episodes: int, seed: int, rounds: int = LACAM_REFINE) -> dict[str, Any]:
     """Medians over ``episodes`` worlds of the team size's default cell (eval's world for it and step limit)."""
     cells, _ = build_cells(WorldRequest(2, None, None, agents, episodes, seed))
     cw = cells[0]
-    rows = []
-    for world in cw.worlds:
-        env = MAPFEnv(world=world, max_steps=cw.cell.max_steps, copy_obs=False)
-        t0 = time.perf_counter()
-        env.reset(options={"world": world})
-        env.goal_distances()
-        t1 = time.perf_counter()
-        stage = Searched(DistanceRanker(), SearchBudget(LACAM_NODES), rounds)  # eval's --policy pibt search
-        stage.reset(env)
-        found = stage.search(env)
-        t2 = time.perf_counter()
-        refined = stage.refined(env, found)
-        t3 = time.perf_counter()
-        before, after = refined.refined or (1, 1)
-        rows.append({"reset_s": t1 - t0, "search_s": t2 - t1, "refine_s": t3 - t2, "solved": found.solved,
-                     "nodes": found.nodes, "steps": len(found.cells) - 1, "refined_soc": after / before})
+    rows = [plan_stages(world, cw.cell.max_steps, rounds) for world in cw.worlds]
     med = {k: statistics.median(r[k] for r in rows)
            for k in ("reset_s", "search_s", "refine_s", "nodes", "steps", "refined_soc")}
     return {"agents": agents, "world": f"{cw.cell.shape[0]}x{cw.cell.shape[1]}, {cw.cell.density:g}",
