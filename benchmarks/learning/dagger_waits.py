@@ -2,8 +2,8 @@
 
 Runs a model as a recipe's greedy DAgger episodes act (argmax over every action, a refused move standing still,
 under the recipe's collision system) on worlds drawn from the recipe's world distribution, labels every agent-step
-with the recipe's expert (``rollout.ExpertLabeller``: ODrM* at its inflation and time limit, LaCAM where it finds no
-plan), and prints how often the label and the model's own choice are "stay", and where they differ, which way:
+with the recipe's expert (``rollout.ExpertLabeller.of``: ODrM* at its inflation and time limit, LaCAM where it finds
+no plan), and prints how often the label and the model's own choice are "stay", and where they differ, which way:
 the label stays and the model moves, the label moves and the model stays, or both move elsewhere. A model that
 stays more often than its labels do, greedily, is what imitation of a crowd's ambiguous "who yields" labels makes
 of a decentralised policy: it learns how often the expert yields and its argmax turns that into always.
@@ -38,9 +38,7 @@ def main(recipe: str, checkpoint: str, episodes: int, steps: int) -> None:
                       blocking=True, copy_obs=False, **policy.observation.env_kwargs())
         _, info = env.reset(options={"world": world})
         policy.reset(env)
-        fallback = cfg.expert_fallback_nodes if cfg.expert_fallback == "lacam" else 0
-        labeller = ExpertLabeller(cfg.expert_inflation, cfg.expert_time_limit,
-                                  fallback_inflation=cfg.expert_fallback_inflation, fallback_nodes=fallback)
+        labeller = ExpertLabeller.of(cfg)
         for _ in range(steps):
             valid = env.observer.valid.astype(bool)
             label = labeller.label(env, valid)

@@ -111,6 +111,13 @@ class ExpertLabeller:
         self.t = 0
         self.solves = 0
 
+    @classmethod
+    def of(cls, cfg: TrainConfig) -> ExpertLabeller:
+        """The labeller of ``cfg``'s DAgger episodes: its expert, replanning rule and fallbacks."""
+        lacam_nodes = cfg.expert_fallback_nodes if cfg.expert_fallback == "lacam" else 0
+        return cls(cfg.expert_inflation, cfg.expert_time_limit, cfg.dagger_replan == "every_step",
+                   cfg.expert_fallback_inflation, lacam_nodes)
+
     def label(self, env: MAPFEnv, valid: np.ndarray) -> np.ndarray | None:
         """(N,) expert actions for the current state (``valid``: (N, A) mask), or None when unsolved in time."""
         pos = env.positions
@@ -193,10 +200,7 @@ class Collector:
         slot.env = self.env_for(world, back_rule=not dagger)
         slot.env.reset(options={"world": world})
         slot.imitation = demo is not None or dagger
-        lacam_nodes = self.cfg.expert_fallback_nodes if self.cfg.expert_fallback == "lacam" else 0
-        slot.labeller = ExpertLabeller(self.cfg.expert_inflation, self.cfg.expert_time_limit,
-                                       self.cfg.dagger_replan == "every_step",
-                                       self.cfg.expert_fallback_inflation, lacam_nodes) if dagger else None
+        slot.labeller = ExpertLabeller.of(self.cfg) if dagger else None
         slot.greedy = dagger and bool(self.rng.random() < self.cfg.dagger_greedy)
         slot.shield = None
         if dagger and self.cfg.dagger_shield == "pibt":
