@@ -4,8 +4,7 @@ Runs a model as a recipe's greedy DAgger episodes act (argmax over every action,
 under the recipe's collision system) on worlds drawn from the recipe's world distribution, labels every agent-step
 with the recipe's expert (``rollout.ExpertLabeller.of``: ODrM* at its inflation and time limit, LaCAM where it finds
 no plan), and prints how often the label and the model's own choice are "stay", and where they differ, which way:
-the label stays and the model moves, the label moves and the model stays, or both move elsewhere (and with a
-recipe's ``dagger_coach``, how many labels are the model's own move). A model that
+the label stays and the model moves, the label moves and the model stays, or both move elsewhere. A model that
 stays more often than its labels do, greedily, is what imitation of a crowd's ambiguous "who yields" labels makes
 of a decentralised policy: it learns how often the expert yields and its argmax turns that into always.
 Usage: python benchmarks/learning/dagger_waits.py RECIPE.yaml CHECKPOINT [EPISODES] [STEPS]
@@ -32,7 +31,7 @@ def main(recipe: str, checkpoint: str, episodes: int, steps: int) -> None:
     source, rng = WorldSource(cfg), np.random.default_rng(2024)
     counts = dict.fromkeys(("steps", "label_stay", "model_stay", "agree", "label_stays_model_moves",
                             "label_moves_model_stays", "both_move_elsewhere"), 0)
-    solved = coached = refused = 0
+    solved = 0
     for _ in range(episodes):
         world = source.world(rng)
         env = MAPFEnv(world=world, max_steps=cfg.world.max_steps, collision_system=cfg.world.collision_system,
@@ -42,10 +41,10 @@ def main(recipe: str, checkpoint: str, episodes: int, steps: int) -> None:
         labeller = ExpertLabeller.of(cfg)
         for _ in range(steps):
             valid = env.observer.valid.astype(bool)
-            action = policy.act(env)  # greedy over every action (PRIMAL's protocol; the environment refuses)
-            label = labeller.label(env, valid, action)  # coached towards it where the recipe says dagger_coach
+            label = labeller.label(env, valid)
             if label is None:
                 break
+            action = policy.act(env)  # greedy over every action (PRIMAL's protocol; the environment refuses)
             counts["steps"] += len(label)
             counts["label_stay"] += int((label == 0).sum())
             counts["model_stay"] += int((action == 0).sum())
@@ -58,7 +57,6 @@ def main(recipe: str, checkpoint: str, episodes: int, steps: int) -> None:
             if term or trunc:
                 solved += bool(term)
                 break
-        coached, refused = coached + labeller.coached, refused + labeller.refused
     n = max(1, counts["steps"])
     print(f"{episodes} worlds of {recipe}, model {checkpoint}: {counts['steps']} agent-steps, {solved} episodes solved")
     print(f"  stay: labels {counts['label_stay'] / n:.1%}, model {counts['model_stay'] / n:.1%}; "
@@ -66,9 +64,6 @@ def main(recipe: str, checkpoint: str, episodes: int, steps: int) -> None:
     print(f"  where they differ: label stays, model moves {counts['label_stays_model_moves'] / n:.1%}; label moves, "
           f"model stays {counts['label_moves_model_stays'] / n:.1%}; both move, elsewhere "
           f"{counts['both_move_elsewhere'] / n:.1%}")
-    if cfg.dagger_coach:
-        print(f"  coached (dagger_coach): {coached / n:.1%} of agent-steps labelled with the model's own move, "
-              f"{refused / n:.1%} where its move would have cost the expert")
 
 
 if __name__ == "__main__":

@@ -226,13 +226,6 @@ class TrainConfig:
     # order, sampled or greedy, re-ordered distance first, then PIBT), so that the expert labels the states a
     # shielded team reaches. The labels are the expert's moves either way
     dagger_shield: Literal["none", "pibt"] = "none"
-    # "coached" DAgger labels (He, Daume and Eisner 2012, "Imitation learning by coaching"): where the policy's own
-    # moves differ from the expert's and cost the expert nothing (the policy's moves, the expert's for the others,
-    # collide with nothing, and the expert's plan from the state they lead to costs no more than the plan it had),
-    # the policy's moves are the labels; otherwise the expert's. One more expert search per step where the policy
-    # deviates. The expert's choice among equally good plans (who goes first) is one a decentralised policy cannot
-    # see; coached, it learns its own, consistent one
-    dagger_coach: bool = False
     # the imitation loss: "ce", cross-entropy on the expert's move (PRIMAL; il_focal_gamma applies); "listwise",
     # a Plackett-Luce likelihood of a whole ranking (ListMLE, Xia et al. 2008): the expert's move first, then the
     # other moves by the distance of their target cell to the agent's goal (nearest first), moves into walls left
@@ -265,8 +258,6 @@ class TrainConfig:
     # --fallback lacam without the LNS), so crowds ODrM* cannot plan in time still teach. 'none' ends the episode
     expert_fallback: Literal["none", "lacam"] = "none"
     expert_fallback_nodes: int = 2000
-    # ... and that plan's sum of costs lowered by this many rounds of LNS (eval's refinement; 0: LaCAM's first plan)
-    expert_fallback_rounds: int = 0
     seed: int = 0
     checkpoint_minutes: float = 5.0
     # also keep every checkpoint written (each periodic one and the last) as RUN/checkpoints/update-NNNNNN.pt,
@@ -339,17 +330,12 @@ class TrainConfig:
         if self.dagger_greedy_over == "all" and (not self.dagger_greedy or self.dagger_shield != "none"):
             p.append("dagger_greedy_over: all sets how greedy DAgger episodes act without the shield; set "
                      "dagger_greedy above 0 and dagger_shield: none, or leave it at valid")
-        if self.dagger_coach and (self.il_mode != "dagger" or self.dagger_shield != "none"):
-            p.append("dagger_coach: true coaches DAgger labels towards the policy's own moves; set il_mode: dagger "
-                     "and dagger_shield: none")
         if self.dagger_shield != "none" and self.il_mode != "dagger":
             p.append(f"dagger_shield: {self.dagger_shield} shields the policy's DAgger episodes; set il_mode: dagger")
         if self.il_loss != "ce" and self.il_focal_gamma:
             p.append(f"il_focal_gamma: focuses the cross-entropy loss; with il_loss: {self.il_loss} leave it at 0")
         if self.expert_fallback_inflation != 0 and self.expert_fallback_inflation < 1:
             p.append(f"expert_fallback_inflation: {self.expert_fallback_inflation} must be 0 (off) or at least 1")
-        if self.expert_fallback_rounds < 0:
-            p.append(f"expert_fallback_rounds: {self.expert_fallback_rounds} must be at least 0")
         if self.expert_fallback_nodes < 1:
             p.append(f"expert_fallback_nodes: {self.expert_fallback_nodes} must be at least 1")
         return p

@@ -18,7 +18,6 @@ import torch
 
 from primalctl.config import to_dict
 from primalctl.core.env import MAPFEnv
-from primalctl.core.grid import action_deltas
 from primalctl.core.world import step_limit
 from primalctl.expert import solve_world
 from primalctl.expert.fallback import lacam_solution
@@ -76,31 +75,12 @@ def sorted_plan(world, pos: np.ndarray, inflation: float, time_limit: float) -> 
     return in_row_major(world, pos, odrm)
 
 
-def sum_of_costs(paths: np.ndarray, goals: np.ndarray) -> int:
-    """ODrM*'s cost of ``paths`` (T+1, N, D) for ``goals`` (N, D): each agent's steps until it reaches its goal for
-    the last time."""
-    away = (paths != goals[None]).any(axis=2)  # (T+1, N)
-    last = np.where(away.any(axis=0), away.shape[0] - 1 - np.argmax(away[::-1], axis=0), -1)
-    return int((last + 1).sum())
-
-
-def joint_conflicts(pos: np.ndarray, nxt: np.ndarray) -> np.ndarray:
-    """(N,) True for each agent of a joint move ``pos`` -> ``nxt`` (N, D) that shares its next cell with another
-    agent, or swaps cells with one (the collision model's vertex and edge conflicts; a follow is allowed)."""
-    n = len(pos)
-    same = (nxt[:, None] == nxt[None]).all(axis=2)
-    swap = (nxt[:, None] == pos[None]).all(axis=2) & (pos[:, None] == nxt[None]).all(axis=2)
-    off = ~np.eye(n, dtype=bool)
-    return ((same | swap) & off).any(axis=1)
-
-
-def lacam_plan(world, pos: np.ndarray, max_nodes: int, rounds: int = 0) -> np.ndarray | None:
-    """LaCAM's plan (T+1, N, D) from ``pos`` for ``world``'s goals (PIBT's shortest-path preferences, at most
-    ``max_nodes`` configurations, PRIMAL's step limit; its first plan, or refined by ``rounds`` rounds of LNS;
-    agents in row-major order, ``in_row_major``); None when its search finds none."""
+def lacam_plan(world, pos: np.ndarray, max_nodes: int) -> np.ndarray | None:
+    """LaCAM's first plan (T+1, N, D) from ``pos`` for ``world``'s goals (PIBT's shortest-path preferences, at
+    most ``max_nodes`` configurations, PRIMAL's step limit; agents in row-major order, ``in_row_major``); None
+    when its search finds none."""
     def search(sorted_world):
-        sol = lacam_solution(sorted_world, max_nodes=max_nodes, rounds=rounds,
-                             max_steps=step_limit(world.obstacles.shape))
+        sol = lacam_solution(sorted_world, max_nodes=max_nodes, rounds=0, max_steps=step_limit(world.obstacles.shape))
         return sol.paths if sol.solved else None
     return in_row_major(world, pos, search)
 
@@ -120,16 +100,11 @@ class ExpertLabeller:
     """
 
     def __init__(self, inflation: float, time_limit: float, every_step: bool = False,
-                 fallback_inflation: float = 0.0, fallback_nodes: int = 0, coach: bool = False,
-                 fallback_rounds: int = 0) -> None:
+                 fallback_inflation: float = 0.0, fallback_nodes: int = 0) -> None:
         self.inflation, self.time_limit = inflation, time_limit
-        self.coach = coach  # dagger_coach: the policy's own moves are the labels where they cost the expert nothing
-        self.coached = 0  # agent-labels that are the policy's own move where the expert's differed
-        self.refused = 0  # agent-labels where the policy's move differed and cost the expert (or collided)
         self.every_step = every_step  # replan from every state: each label depends on the state alone
         self.fallback_inflation = fallback_inflation  # a second search where the first finds no plan (0: none)
         self.fallback_nodes = fallback_nodes  # then LaCAM's first plan within this many configurations (0: none)
-        self.fallback_rounds = fallback_rounds  # ... refined by this many LNS rounds
         self.fallbacks = 0  # plans that came from the second search
         self.lacam_plans = 0  # plans that came from LaCAM
         self.plan: np.ndarray | None = None
@@ -141,72 +116,29 @@ class ExpertLabeller:
         """The labeller of ``cfg``'s DAgger episodes: its expert, replanning rule and fallbacks."""
         lacam_nodes = cfg.expert_fallback_nodes if cfg.expert_fallback == "lacam" else 0
         return cls(cfg.expert_inflation, cfg.expert_time_limit, cfg.dagger_replan == "every_step",
-                   cfg.expert_fallback_inflation, lacam_nodes, cfg.dagger_coach, cfg.expert_fallback_rounds)
+                   cfg.expert_fallback_inflation, lacam_nodes)
 
-    def expert_plan(self, world, pos: np.ndarray) -> np.ndarray | None:
-        """The expert's plan from ``pos``: ODrM*, then its fallbacks; None when none finds one in time."""
-        plan = sorted_plan(world, pos, self.inflation, self.time_limit)
-        self.solves += 1
-        if plan is None and self.fallback_inflation:
-            plan = sorted_plan(world, pos, self.fallback_inflation, self.time_limit)
-            self.fallbacks += plan is not None
-        if plan is None and self.fallback_nodes:
-            plan = lacam_plan(world, pos, self.fallback_nodes, self.fallback_rounds)
-            self.lacam_plans += plan is not None
-        return plan
-
-    def label(self, env: MAPFEnv, valid: np.ndarray, own: np.ndarray | None = None) -> np.ndarray | None:
-        """(N,) expert actions for the current state (``valid``: (N, A) mask), or None when unsolved in time.
-        With ``coach`` and the policy's ``own`` (N,) moves: those of them that cost the expert nothing (``coached``)."""
+    def label(self, env: MAPFEnv, valid: np.ndarray) -> np.ndarray | None:
+        """(N,) expert actions for the current state (``valid``: (N, A) mask), or None when unsolved in time."""
         pos = env.positions
         if (self.every_step or self.plan is None or self.t + 1 >= len(self.plan)
                 or not np.array_equal(self.plan[self.t], pos)):
-            plan = self.expert_plan(env.world, pos)
+            plan = sorted_plan(env.world, pos, self.inflation, self.time_limit)
+            self.solves += 1
+            if plan is None and self.fallback_inflation:
+                plan = sorted_plan(env.world, pos, self.fallback_inflation, self.time_limit)
+                self.fallbacks += plan is not None
+            if plan is None and self.fallback_nodes:
+                plan = lacam_plan(env.world, pos, self.fallback_nodes)
+                self.lacam_plans += plan is not None
             if plan is None:
                 return None
             self.plan, self.t = plan, 0
             if len(self.plan) < 2:  # everyone on goal already
                 return np.zeros(len(pos), dtype=np.int64)
-        mask = valid.astype(bool)
-        if self.coach and own is not None:
-            coached = self.coached_move(env, mask, replace_invalid(own, mask)[0])
-            if coached is not None:
-                return coached
         actions = paths_to_actions(self.plan[self.t:self.t + 2])[0]
         self.t += 1
-        return replace_invalid(actions, mask)[0]
-
-    def coached_move(self, env: MAPFEnv, mask: np.ndarray, own: np.ndarray) -> np.ndarray | None:
-        """The joint move that takes the policy's ``own`` move for every agent whose move differs from the expert's
-        plan, where that costs the expert nothing: the joint move collides with nothing (deviating agents whose
-        moves collide keep the expert's) and the expert's plan from where it leads costs no more than its current
-        plan. That plan then becomes the current one. None where no agent deviates or the deviation costs."""
-        pos, nxt = self.plan[self.t], self.plan[self.t + 1].copy()
-        expert = replace_invalid(paths_to_actions(self.plan[self.t:self.t + 2])[0], mask)[0]
-        deltas = action_deltas(pos.shape[1])
-        deviant = own != expert
-        if not deviant.any():
-            return None
-        tried = int(deviant.sum())
-        while deviant.any():
-            nxt = np.where(deviant[:, None], pos + deltas[own], self.plan[self.t + 1])
-            clash = joint_conflicts(pos, nxt) & deviant
-            if not clash.any():
-                break
-            deviant &= ~clash  # those keep the expert's move; the others are tried again without them
-        if not deviant.any():
-            self.refused += tried
-            return None
-        after = self.expert_plan(env.world, nxt)
-        goals = env.world.goals
-        if after is None or sum_of_costs(np.concatenate([pos[None], after]), goals) > sum_of_costs(
-                self.plan[self.t:], goals):
-            self.refused += tried
-            return None
-        self.coached += int(deviant.sum())
-        self.refused += tried - int(deviant.sum())
-        self.plan, self.t = np.concatenate([pos[None], after]), 1
-        return replace_invalid(paths_to_actions(self.plan[:2])[0], mask)[0]
+        return replace_invalid(actions, valid.astype(bool))[0]
 
 
 def teaching_ranks(env: MAPFEnv, labels: np.ndarray, within_distance: bool = False) -> np.ndarray:
@@ -347,6 +279,12 @@ class Collector:
             lo, hi = bounds[k], bounds[k + 1]
             label = None
             if slot.labeller is not None:
+                label = slot.labeller.label(slot.env, step.valid[lo:hi])
+                if label is None:  # the expert found no plan in time: end the episode, keep what it taught
+                    slot.running = False
+                    stats.append(EpisodeStats(True, False, slot.t, slot.reward, cut=True))
+                    ended.append(i)
+                    continue
                 actions = step.actions[lo:hi]
                 if slot.shield is not None:  # eval's PIBT stage on this team's ranks
                     prefs = rank_actions(step.out.logits[lo:hi].float(), slot.greedy, self.actor.generator)
@@ -358,12 +296,6 @@ class Collector:
                     if self.cfg.dagger_greedy_over == "all" and self.cfg.world.collision_system != "sequential":
                         # a refused move stays; under PRIMAL's protocol the environment refuses it as eval does
                         actions = replace_invalid(actions, step.valid[lo:hi].astype(bool))[0]
-                label = slot.labeller.label(slot.env, step.valid[lo:hi], actions)
-                if label is None:  # the expert found no plan in time: end the episode, keep what it taught
-                    slot.running = False
-                    stats.append(EpisodeStats(True, False, slot.t, slot.reward, cut=True))
-                    ended.append(i)
-                    continue
             else:
                 actions = slot.expert[slot.t] if slot.imitation else step.actions[lo:hi]
             _, _, term, trunc, info = slot.env.step(actions)

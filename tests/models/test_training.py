@@ -772,39 +772,3 @@ def test_keep_checkpoints_keeps_each_one_written(tmp_path):
     assert not list((run / "checkpoints").glob(".*"))  # no temporary files left behind
     Trainer(tiny(), tmp_path / "plain", device="cpu").train(Budget(steps=10))
     assert not (tmp_path / "plain" / "checkpoints").exists()  # off by default
-
-
-def test_coached_dagger_labels_take_the_policys_own_move_where_it_costs_the_expert_nothing():
-    import numpy as np
-
-    from primalctl.core.env import MAPFEnv
-    from primalctl.core.world import World
-    from primalctl.models.rollout import ExpertLabeller, sum_of_costs
-
-    # two agents cross at the centre of an open 3x3 world: one of them waits a step, either one (cost 5)
-    world = World(np.zeros((3, 3), dtype=bool), np.array([[1, 0], [0, 1]]), np.array([[1, 2], [2, 1]]))
-
-    def fresh(coach=True):
-        env = MAPFEnv(world=world, view_size=5, max_steps=20)
-        _, info = env.reset()
-        return env, info["valid_actions"], ExpertLabeller(inflation=1.0, time_limit=1.0, coach=coach)
-
-    env, valid, lab = fresh(coach=False)
-    expert = lab.label(env, valid)
-    assert sorted(expert.tolist()) == [0, 3] or sorted(expert.tolist()) == [0, 1]  # one goes, one waits
-    assert sum_of_costs(lab.plan, world.goals) == 5
-    go_a, go_b = np.array([3, 0]), np.array([0, 1])  # A right (+column) and B waits; B down (+row) and A waits
-    other = go_b if expert.tolist() == go_a.tolist() else go_a
-    env, valid, lab = fresh()
-    assert lab.label(env, valid, other).tolist() == other.tolist() and lab.coached == 2  # the other order: free
-    step = [[0, 1], [0, 0]] if other is go_a else [[0, 0], [1, 0]]
-    assert sum_of_costs(lab.plan, world.goals) == 5 and np.array_equal(lab.plan[1], env.positions + step)
-    env, valid, lab = fresh()
-    assert lab.label(env, valid, np.array([0, 0])).tolist() == expert.tolist()  # both waiting costs two steps
-    assert lab.coached == 0 and lab.refused == 1
-    env, valid, lab = fresh()
-    assert lab.label(env, valid, np.array([3, 1])).tolist() == expert.tolist()  # both into the centre: a collision
-    assert lab.coached == 0 and lab.refused >= 1
-    assert tiny(il_mode="dagger", dagger_coach=True).dagger_coach
-    with pytest.raises(ConfigError, match="dagger_coach: true coaches"):
-        tiny(dagger_coach=True)
