@@ -1,16 +1,18 @@
 """primalctl on MovingAI benchmark maps with their random scenarios, beside a classical solver (LaCAM).
 
     python benchmarks/movingai.py --maps DIR --lacam PATH/TO/lacam3/build/main --agents 100 200 300 500 \\
-        --out movingai.csv [--eval "pibt=--policy pibt" --eval "model=--heuristic"] [--time-limit 10] [--star]
+        --out movingai.csv [--eval "pibt=--policy pibt" --eval "model=--heuristic"] [--time-limit 10] [--star] \\
+        [--scenario 1]
 
-For every ``NAME.map`` in DIR with a ``NAME-random-1.scen`` beside it and every team size that the scenario
+For every ``NAME.map`` in DIR with a ``NAME-random-K.scen`` beside it (K: ``--scenario``, 1 by default; another
+scenario's placements are validation instances for choosing a setting) and every team size that the scenario
 holds, it runs ``primalctl eval --map --scen --agents N`` once per ``--eval`` entry (a name and the options of
 that policy; the step limit is ``--max-steps``, 2048 by default, so that no instance fails on a step limit
 made for PRIMAL's random worlds), and the classical solver on the same instance, then prints a table and writes
 one CSV row per instance and solver: solved, sum of costs, makespan, seconds (the whole command: for primalctl,
 Python's start and the imports included; it runs with ``--no-plots``, as it reads only results.json) and
 plan_seconds (the search and refinement alone, eval's ``mean_planning_time_s``; LaCAM's own ``comp_time``), and
-each policy's median planning time over LaCAM's.
+each policy's median planning time and sum of costs over LaCAM's.
 
 The classical solver is not part of this repository and nothing here fetches or builds it: ``--lacam`` points
 at the binary of Kei18/lacam3 (``main``; run with ``--no-star``, its first solution, and ``-t`` seconds; with
@@ -86,6 +88,7 @@ def main() -> None:
     parser.add_argument("--max-steps", type=int, default=2048)
     parser.add_argument("--time-limit", type=int, default=10, help="seconds for LaCAM (an integer)")
     parser.add_argument("--star", action="store_true", help="also run LaCAM* (anytime, the whole time limit)")
+    parser.add_argument("--scenario", type=int, default=1, help="the K of NAME-random-K.scen")
     parser.add_argument("--out", type=Path, default=Path("movingai.csv"))
     args = parser.parse_args()
     if not args.lacam.is_file():
@@ -93,7 +96,7 @@ def main() -> None:
     evals = [e.split("=", 1) for e in (args.eval or DEFAULT_EVALS)]
     rows = []
     for map_file in sorted(args.maps.glob("*.map")):
-        scen = map_file.with_name(f"{map_file.stem}-random-1.scen")
+        scen = map_file.with_name(f"{map_file.stem}-random-{args.scenario}.scen")
         if not scen.exists():
             continue
         for agents in args.agents:
@@ -119,9 +122,13 @@ def main() -> None:
                  if r["solver"] == "LaCAM" and r["solved"] and r["plan_seconds"] is not None}
         ratios = [r["plan_seconds"] / max(lacam[r["map"], r["agents"]], 1e-3) for r in rows
                   if r["solver"] == name and r["solved"] and (r["map"], r["agents"]) in lacam]
+        costs = {(r["map"], r["agents"]): r["sum_of_costs"] for r in rows if r["solver"] == "LaCAM" and r["solved"]}
+        soc = [r["sum_of_costs"] / costs[r["map"], r["agents"]] for r in rows
+               if r["solver"] == name and r["solved"] and (r["map"], r["agents"]) in costs]
         if ratios:
             print(f"{name}: planning time a median {statistics.median(ratios):.2f} times LaCAM's "
-                  f"({min(ratios):.2f}-{max(ratios):.2f}, {len(ratios)} instances both solved)")
+                  f"({min(ratios):.2f}-{max(ratios):.2f}, {len(ratios)} instances both solved); sum of costs a "
+                  f"median {statistics.median(soc):.3f} times LaCAM's ({min(soc):.3f}-{max(soc):.3f})")
 
 
 if __name__ == "__main__":

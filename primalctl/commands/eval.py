@@ -100,6 +100,11 @@ def eval_cmd(
     lacam_refine: Annotated[int | None, _opt("With --shield lacam: rounds of large neighbourhood search that shorten "
                                              "a plan found (each replans 8 agents around the others; 0: the first "
                                              "plan as found). \\[default: 1000]", INFERENCE)] = None,
+    lacam_samples: Annotated[int | None, _opt("With --shield lacam: PIBT runs per configuration the search generates, "
+                                              "each with its ties drawn anew, the one with the least sum of "
+                                              "distances to the goals kept (LaCAM3's Monte-Carlo configuration "
+                                              "generation; a network ranks each run). \\[default: 1]",
+                                              INFERENCE)] = None,
     progress_rule: Annotated[str | None, _opt("With --shield lacam: a rule the search applies to every configuration "
                                               "it generates (primalctl/planning/rules/): 'deadlock', LaGAT's "
                                               "deadlock detection. \\[default: none]", INFERENCE)] = None,
@@ -173,6 +178,7 @@ def eval_cmd(
     given = dict(options_from_yaml(config)) if config is not None else {}
     flags = {"policy": policy, "checkpoint": checkpoint, "pred_step": pred_step, "heuristic": heuristic, "view": view,
              "shield": shield, "lacam_nodes": lacam_nodes, "time_limit": time_limit, "lacam_refine": lacam_refine,
+             "lacam_samples": lacam_samples,
              "progress_rule": progress_rule, "sample": sample, "temperature": temperature, "device": device,
              "bf16": bf16}
     given.update({k: v for k, v in flags.items() if v is not None})  # the command line over the file

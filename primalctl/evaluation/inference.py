@@ -22,6 +22,7 @@ POLICIES = ("model", "pibt", "shortest-path")
 DEFAULT_SHIELD = "lacam"  # for the model and PIBT (docs/results.md: why)
 LACAM_REFINE = 1000  # rounds of large neighbourhood search on a plan LaCAM found (docs/results.md: why)
 MAX_REFINE = 1_000_000
+MAX_SAMPLES = 64  # --lacam-samples: PIBT runs per successor at most
 
 
 @dataclass(frozen=True)
@@ -35,8 +36,9 @@ class Inference:
     ``heuristic``: the shipped 2D model with heuristic channels, PRIMAL's observation in 3D (with a checkpoint:
     whatever it observes). ``lacam_nodes`` and ``time_limit``: the LaCAM search's budget (configurations, and
     seconds per episode: with ``time_limit`` alone the clock alone bounds it); ``lacam_refine``: rounds of
-    refinement on the plan it finds; ``progress_rule``: a rule of ``planning.rules`` the search applies to every
-    configuration it generates (None: none)."""
+    refinement on the plan it finds; ``lacam_samples``: PIBT runs per successor configuration, the cheapest kept
+    (LaCAM3's Monte-Carlo configuration generation; 1: one); ``progress_rule``: a rule of ``planning.rules`` the
+    search applies to every configuration it generates (None: none)."""
 
     policy: str = "model"
     dim: int = 2
@@ -52,6 +54,7 @@ class Inference:
     lacam_nodes: int | None = None
     time_limit: float | None = None
     lacam_refine: int | None = None
+    lacam_samples: int | None = None
     progress_rule: str | None = None
 
     @property
@@ -79,7 +82,9 @@ class Inference:
                                   "(greedy ranks have no temperature)")
         heuristic = model and (self.dim == 2 and self.checkpoint is None if self.heuristic is None else self.heuristic)
         refine = (LACAM_REFINE if self.lacam_refine is None else self.lacam_refine) if shield == "lacam" else 0
+        samples = (1 if self.lacam_samples is None else self.lacam_samples) if shield == "lacam" else 1
         return replace(self, shield=shield, sample=sample, heuristic=heuristic, lacam_refine=refine,
+                       lacam_samples=samples,
                        checkpoint=None if self.checkpoint is None else str(self.checkpoint))
 
     def _problem(self) -> str | None:
@@ -114,9 +119,11 @@ class Inference:
 
     def _budget_problem(self, shield: str) -> str | None:
         what = {"--lacam-nodes": "sets the budget", "--time-limit": "sets the budget",
-                "--lacam-refine": "refines the plans", "--progress-rule": "is a rule"}
+                "--lacam-refine": "refines the plans", "--lacam-samples": "sets the configuration generation",
+                "--progress-rule": "is a rule"}
         for flag, value in (("--lacam-nodes", self.lacam_nodes), ("--time-limit", self.time_limit),
-                            ("--lacam-refine", self.lacam_refine), ("--progress-rule", self.progress_rule)):
+                            ("--lacam-refine", self.lacam_refine), ("--lacam-samples", self.lacam_samples),
+                            ("--progress-rule", self.progress_rule)):
             if value is not None and shield != "lacam":
                 return f"{flag} {what[flag]} of --shield lacam; add --shield lacam"
         if self.progress_rule is not None and self.progress_rule not in rule_names():
@@ -130,6 +137,8 @@ class Inference:
         if self.lacam_refine is not None and not 0 <= self.lacam_refine <= MAX_REFINE:
             return (f"--lacam-refine {self.lacam_refine} must be between 0 (off) and {MAX_REFINE:,} rounds "
                      f"(default {LACAM_REFINE})")
+        if self.lacam_samples is not None and not 1 <= self.lacam_samples <= MAX_SAMPLES:
+            return f"--lacam-samples {self.lacam_samples} must be between 1 and {MAX_SAMPLES} PIBT runs (default 1)"
         return None
 
     def __call__(self):
@@ -147,6 +156,8 @@ class Inference:
         options = dataclasses.asdict(self)
         budget = self.budget
         options["lacam_nodes"], options["time_limit"] = budget.nodes, budget.seconds
+        if options["lacam_samples"] in (None, 1):  # one PIBT run, as before the option: older journals resume
+            del options["lacam_samples"]
         if self.policy == "model":
             path = Path(self.checkpoint) if self.checkpoint is not None else shipped_model_path(
                 self.dim, self.pred_step, bool(self.heuristic), self.view)

@@ -104,8 +104,9 @@ class LacamSearch:
     native one and the one network rankers use; public so that benchmarks may time it or change a rule of it."""
 
     def __init__(self, env: MAPFEnv, ranker: RankingPolicy, shield: PibtShield, max_depth: int,
-                 rules: Sequence[ProgressRule] = ()) -> None:
+                 rules: Sequence[ProgressRule] = (), samples: int = 1) -> None:
         self.env, self.ranker, self.shield, self.max_depth = env, ranker, shield, max_depth
+        self.samples = samples  # PIBT runs per successor, the cheapest kept (``successor``)
         self.rules = tuple(rules)  # progress rules (``planning.rules``), applied to each new configuration
         self.goals = env.goal_cells
         self.offsets, self.blocked = env.grid.action_offsets(), env.grid.blocked.ravel()
@@ -168,9 +169,32 @@ class LacamSearch:
         fixed = np.full(n, -1, dtype=np.int64)
         for agent, cell in constraint:
             fixed[agent] = cell
-        self.env.occ.place(top.cells)  # the shield needs only who stands where
-        actions, valid = constrained_actions(self.env, top.prefs, top.order, fixed)
-        return top.cells + self.offsets[actions] if valid else None
+        best, least = None, None
+        for k in range(self.samples):
+            prefs = top.prefs if k == 0 else self.redrawn(top)
+            self.env.occ.place(top.cells)  # the shield needs only who stands where
+            actions, valid = constrained_actions(self.env, prefs, top.order, fixed)
+            if not valid:
+                continue
+            cells = top.cells + self.offsets[actions]
+            cost = self.successor_cost(top.cells, cells)
+            if least is None or cost < least:
+                best, least = cells, cost
+        return best
+
+    def redrawn(self, top: _Node) -> np.ndarray:
+        """(N, A) the ranker's preferences at ``top`` drawn again (Monte-Carlo configuration generation, LaCAM3:
+        Okumura 2024): another draw of its ties, or of its sampled choices, from its memory at ``top``."""
+        self._place(top.cells)
+        self.ranker.recall(self.memory_of(top))
+        return np.asarray(self.ranker.preferences(self.env, None, None), dtype=np.int64)
+
+    def successor_cost(self, cells: np.ndarray, after: np.ndarray) -> int:
+        """A successor's cost as LaCAM3's configuration generation scores it: the agents not resting on their goals
+        over the step plus the sum of distances to the goals after it (a cell cut off from its goal: the volume)."""
+        d = self.env.goal_distances()[np.arange(len(after)), after].astype(np.int64)
+        d = np.where(d < 0, self.env.grid.volume, d)
+        return int(((cells != self.goals) | (after != self.goals)).sum() + d.sum())
 
     def neighbourhood(self, cells: np.ndarray) -> np.ndarray:
         """(N, A) who stands (agent index + 1, 0: nobody) on each cell an agent's actions lead to, in ``cells``;
@@ -222,7 +246,7 @@ class LacamSearch:
 
 
 def lacam(env: MAPFEnv, ranker: RankingPolicy, shield: PibtShield, budget: SearchBudget | int, max_depth: int,
-          rules: Sequence[ProgressRule] = ()) -> SearchResult:
+          rules: Sequence[ProgressRule] = (), samples: int = 1) -> SearchResult:
     """Search from where ``env``'s agents stand for a plan that brings every agent to its goal in at most
     ``max_depth`` steps, within ``budget`` (a ``SearchBudget``, or an int: that many configurations, no clock):
     each configuration is ranked by ``ranker``, each search step tries one successor with the shield; ``shield``
@@ -230,8 +254,8 @@ def lacam(env: MAPFEnv, ranker: RankingPolicy, shield: PibtShield, budget: Searc
     configuration with the most agents on their goals. ``env`` stands at the start again afterwards."""
     budget = budget if isinstance(budget, SearchBudget) else SearchBudget(budget)
     if native_ranked(ranker) and not rules:
-        return native_lacam(env, ranker, shield, budget, max_depth)
-    return LacamSearch(env, ranker, shield, max_depth, rules).run(budget)
+        return native_lacam(env, ranker, shield, budget, max_depth, samples)
+    return LacamSearch(env, ranker, shield, max_depth, rules, samples).run(budget)
 
 
 def native_ranked(ranker: RankingPolicy) -> bool:
@@ -244,7 +268,7 @@ _WORD = (1 << 64) - 1
 
 
 def native_lacam(env: MAPFEnv, ranker: DistanceRanker, shield: PibtShield, budget: SearchBudget,
-                 max_depth: int) -> SearchResult:
+                 max_depth: int, samples: int = 1) -> SearchResult:
     """``LacamSearch.run`` for a ``DistanceRanker`` in the native core (``src/native/lacam.cpp``): the same draws from
     the ranker's generator, which is left where the Python loop leaves it, and the same plan."""
     if shield.priority is None or shield.base is None:
@@ -258,7 +282,7 @@ def native_lacam(env: MAPFEnv, ranker: DistanceRanker, shield: PibtShield, budge
         env.grid.blocked, env.grid.pad, start, np.ascontiguousarray(env.goal_cells, dtype=np.int64),
         env.goal_distances(), np.ascontiguousarray(shield.priority, dtype=np.float64),
         np.ascontiguousarray(shield.base, dtype=np.float64), words, -1 if budget.nodes is None else budget.nodes,
-        STEPS_PER_NODE, -1.0 if budget.seconds is None else budget.seconds, max_depth)
+        STEPS_PER_NODE, -1.0 if budget.seconds is None else budget.seconds, max_depth, samples)
     pcg["state"] = int(words[0]) << 64 | int(words[1])
     bits.state = state
     env.place(start)

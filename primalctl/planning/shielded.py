@@ -60,9 +60,10 @@ class Searched(BatchPolicy):
     replace_invalid = False
 
     def __init__(self, ranker: RankingPolicy, budget: SearchBudget, refine: int = 0, seed: int = 0,
-                 name: str | None = None, rules: Sequence[ProgressRule] = ()) -> None:
+                 name: str | None = None, rules: Sequence[ProgressRule] = (), samples: int = 1) -> None:
         self.ranker = ranker
         self.budget = budget
+        self.samples = samples  # PIBT runs per successor configuration, the cheapest kept (``planning.lacam``)
         self.rules = list(rules)  # progress rules of the search (``planning.rules``)
         self.refine = refine
         self.seed = seed
@@ -86,7 +87,8 @@ class Searched(BatchPolicy):
     def search(self, env: MAPFEnv) -> SearchResult:
         """LaCAM's first plan (not refined) from where ``env``'s agents stand, within the step limit left and the
         budget, with this stage's ranker, shield and progress rules (after ``reset(env)``)."""
-        return lacam(env, self.ranker, self.shield, self.budget, env.config.max_steps - env.steps, self.rules)
+        return lacam(env, self.ranker, self.shield, self.budget, env.config.max_steps - env.steps, self.rules,
+                     self.samples)
 
     def refined(self, env: MAPFEnv, found: SearchResult, rounds: int | None = None) -> SearchResult:
         """``found`` after ``rounds`` (None: this stage's ``refine``) rounds of LNS, drawn from a seed of this stage's
@@ -157,9 +159,11 @@ def shielded(ranker: RankingPolicy, inference: Any, name: str | None = None) -> 
     rounds of large neighbourhood search); a time limit and a rule show in the name."""
     if inference.shield == "lacam":
         budget, rounds, rule = inference.budget, inference.lacam_refine, inference.progress_rule
+        samples = inference.lacam_samples or 1
         clock = f" {budget.seconds:g} s" if budget.seconds is not None else ""
         ruled = f" ({rule})" if rule else ""
-        suffix = f", LaCAM{clock}{ruled}" + (f" + LNS {rounds}" if rounds else "")
+        runs = f" x{samples} PIBT" if samples > 1 else ""
+        suffix = f", LaCAM{clock}{runs}{ruled}" + (f" + LNS {rounds}" if rounds else "")
         rules = [progress_rule(rule)] if rule else []
-        return Searched(ranker, budget, rounds, name=name and f"{name}{suffix}", rules=rules)
+        return Searched(ranker, budget, rounds, name=name and f"{name}{suffix}", rules=rules, samples=samples)
     return Shielded(ranker, name=name and f"{name}, PIBT shield")

@@ -83,7 +83,7 @@ public:
         : p_(p), g_(*p.grid), n_(p.n), m_(g_.n_actions()), ranker_(g_, p.n, p.dist, rng),
           swap_{p.dist, p.goals}, occ_(static_cast<size_t>(g_.volume), 0), reserved_(occ_.size(), 0),
           fixed_(static_cast<size_t>(n_), -1), prefs_(static_cast<size_t>(n_ * m_)), actions_(fixed_.size()),
-          placed_(p.start, p.start + n_) {
+          placed_(p.start, p.start + n_), drawn_(static_cast<size_t>(n_ * m_)) {
         constraints_.push_back({-1, 0, -1, -1});  // the root of every tree: no constraint
         for (int64_t i = 0; i < n_; ++i) occ_[placed_[i]] = static_cast<int32_t>(i + 1);
     }
@@ -205,13 +205,41 @@ private:
         for (int64_t k = c; constraints_[k].depth > 0; k = constraints_[k].parent)
             fixed_[constraints_[k].agent] = constraints_[k].cell;
         place(top.cells);
-        std::copy(top.prefs.begin(), top.prefs.end(), prefs_.begin());
-        const ShieldStats s = pibt_shield(g_, n_, top.cells.data(), occ_.data(), prefs_.data(), m_, top.order.data(),
-                                          reserved_.data(), actions_.data(), fixed_.data(), &swap_);
+        // sample 0 ranks by the configuration's own preferences; each further one by a fresh draw of the ranker's
+        // (its ties broken anew), and the valid result of least cost (``successor_cost``) is kept, the first on ties
+        bool found = false;
+        int64_t best = 0;
+        for (int64_t k = 0; k < p_.samples; ++k) {
+            if (k == 0) {
+                std::copy(top.prefs.begin(), top.prefs.end(), prefs_.begin());
+            } else {
+                ranker_.rank(top.cells.data(), drawn_.data());
+                std::copy(drawn_.begin(), drawn_.end(), prefs_.begin());
+            }
+            const ShieldStats s = pibt_shield(g_, n_, top.cells.data(), occ_.data(), prefs_.data(), m_,
+                                              top.order.data(), reserved_.data(), actions_.data(), fixed_.data(), &swap_);
+            if (!s.valid) continue;
+            const int64_t cost = successor_cost(top.cells.data());
+            if (!found || cost < best) {
+                found = true;
+                best = cost;
+                for (int64_t i = 0; i < n_; ++i) out[i] = top.cells[i] + g_.action_offset(actions_[i]);
+            }
+        }
         for (int64_t k = c; constraints_[k].depth > 0; k = constraints_[k].parent) fixed_[constraints_[k].agent] = -1;
-        if (!s.valid) return false;
-        for (int64_t i = 0; i < n_; ++i) out[i] = top.cells[i] + g_.action_offset(actions_[i]);
-        return true;
+        return found;
+    }
+
+    // A successor's cost as LaCAM3's configuration generation scores it: the agents not resting on their goals
+    // over the step (the edge's cost) plus the sum of distances to the goals after it (its heuristic).
+    int64_t successor_cost(const int64_t* from) const {
+        int64_t cost = 0;
+        for (int64_t i = 0; i < n_; ++i) {
+            const int64_t to = from[i] + g_.action_offset(actions_[i]);
+            const int32_t d = p_.dist[i * g_.volume + to];  // -1: a cell cut off from the goal, the dearest
+            cost += (from[i] != p_.goals[i] || to != p_.goals[i]) + (d < 0 ? g_.volume : d);
+        }
+        return cost;
     }
 
     // The occupancy map (agent + 1 on each agent's cell) moved to `cells`.
@@ -266,6 +294,7 @@ private:
     std::vector<int32_t> occ_, reserved_;
     std::vector<int64_t> fixed_, prefs_, actions_, placed_;
     std::vector<int64_t> away_, stayed_, arrived_, home_;  // next_order's lists
+    std::vector<int8_t> drawn_;  // a further sample's preferences
 };
 
 }  // namespace

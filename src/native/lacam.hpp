@@ -32,6 +32,7 @@ struct LacamProblem {
     int64_t steps_per_node = 10;        // and at most this many search steps per configuration of max_nodes
     double seconds = -1.0;              // wall time (< 0: no clock)
     int64_t max_depth = 0;              // steps a plan may take
+    int64_t samples = 1;                // PIBT runs per successor, the best kept (Monte-Carlo configuration generation)
 };
 
 struct LacamResult {

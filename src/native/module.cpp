@@ -282,7 +282,7 @@ nb::tuple refine_plan_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int6
 nb::tuple lacam_search_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> start, Arr<const int64_t> goals,
                           Arr<const int32_t> dist, Arr<const double> priority, Arr<const double> base,
                           Arr<uint64_t> rng, int64_t max_nodes, int64_t steps_per_node, double seconds,
-                          int64_t max_depth) {
+                          int64_t max_depth, int64_t samples) {
     Grid g = make_grid(blocked, pad);
     const int64_t n = static_cast<int64_t>(start.size());
     require_size(goals, n, "goals");
@@ -293,6 +293,7 @@ nb::tuple lacam_search_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int
     require_cells(g, start.data(), n, "start");
     require_cells(g, goals.data(), n, "goals");
     if (max_nodes < -1 || steps_per_node < 1) throw std::invalid_argument("max_nodes must be >= -1, steps_per_node >= 1");
+    if (samples < 1) throw std::invalid_argument("samples must be >= 1");
     LacamProblem p;
     p.grid = &g;
     p.n = n;
@@ -305,6 +306,7 @@ nb::tuple lacam_search_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int
     p.steps_per_node = steps_per_node;
     p.seconds = seconds;
     p.max_depth = max_depth;
+    p.samples = samples;
     Pcg64 gen;
     gen.state = Pcg64::join(rng.data()[0], rng.data()[1]);
     gen.inc = Pcg64::join(rng.data()[2], rng.data()[3]);
@@ -348,7 +350,7 @@ NB_MODULE(_native, m) {
           "Lower a solved plan's sum of costs by large neighbourhood search (space-time A* around the others).");
     m.def("lacam_search", &lacam_search_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("start"), nb::arg("goals"),
           nb::arg("dist"), nb::arg("priority"), nb::arg("base"), nb::arg("rng"), nb::arg("max_nodes"),
-          nb::arg("steps_per_node"), nb::arg("seconds"), nb::arg("max_depth"),
+          nb::arg("steps_per_node"), nb::arg("seconds"), nb::arg("max_depth"), nb::arg("samples") = 1,
           "LaCAM over the PIBT shield with shortest-path preferences, ties drawn from a PCG64 state.");
     m.def("heuristic_views", &heuristic_views_py, "Fill the heuristic channels (moves on a shortest path to the goal).");
 #ifdef PRIMALCTL_WITH_EXPERT

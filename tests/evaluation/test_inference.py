@@ -35,6 +35,8 @@ def test_the_defaults_are_filled_in_once():
     ({"lacam_nodes": 0}, "--lacam-nodes 0 must be at least 1"),
     ({"time_limit": float("inf")}, "--time-limit inf must be a number of seconds above 0"),
     ({"lacam_refine": -1}, "--lacam-refine -1 must be between 0"),
+    ({"lacam_samples": 0}, "--lacam-samples 0 must be between 1 and 64"),
+    ({"shield": "pibt", "lacam_samples": 4}, "--lacam-samples sets the configuration generation of --shield lacam"),
     ({"view": 4}, "--view 4 must be an odd side"),
     ({"view": 11, "checkpoint": "x.pt"}, "drop one of them"),
     ({"temperature": 0.0}, "--temperature 0.0 must be above 0"),

@@ -26,13 +26,13 @@ def started(world: World, seed: int = 0):
     return env, ranker, shield
 
 
-def both(world: World, budget: SearchBudget, max_depth: int = 256, seed: int = 0):
+def both(world: World, budget: SearchBudget, max_depth: int = 256, seed: int = 0, samples: int = 1):
     """The Python and the native search from the same start, and each ranker's generator state afterwards."""
     env, ranker, shield = started(world, seed)
-    python = lacam_module.LacamSearch(env, ranker, shield, max_depth).run(budget)
+    python = lacam_module.LacamSearch(env, ranker, shield, max_depth, samples=samples).run(budget)
     python_state = ranker.generator.bit_generator.state
     env, ranker, shield = started(world, seed)
-    native = lacam_module.native_lacam(env, ranker, shield, budget, max_depth)
+    native = lacam_module.native_lacam(env, ranker, shield, budget, max_depth, samples)
     np.testing.assert_array_equal(env.occ.cells, env.grid.cells(world.starts))  # back at the start
     return python, native, python_state, ranker.generator.bit_generator.state
 
@@ -63,6 +63,34 @@ def test_native_and_python_searches_give_the_same_plans(name):
     assert native_state == python_state  # the generator drew as much, so later draws agree too
     report = validate_paths(world, started(world)[0].grid.positions(native.cells), require_goals=native.solved)
     assert report.valid and report.reached == native.solved, str(report)
+
+
+@pytest.mark.parametrize("name", ["2d-8-20%-12", "2d-16-30%-60-long", "2d-8-20%-36-budget", "3d-5-20%-50"])
+def test_monte_carlo_configuration_generation_agrees_between_native_and_python(name):
+    (dim, side, density, agents, seed), nodes, _, _ = WORLDS[name]
+    world = random_world(np.random.default_rng(seed), dim, side, density, agents)
+    python, native, python_state, native_state = both(world, SearchBudget(nodes), samples=3)
+    assert (native.solved, native.nodes) == (python.solved, python.nodes)
+    np.testing.assert_array_equal(native.cells, python.cells)
+    assert native_state == python_state  # three rankings' draws per successor, on both sides
+    one = both(world, SearchBudget(nodes))[1]
+    assert not np.array_equal(native.cells, one.cells) or native.nodes != one.nodes  # the extra runs do choose
+    report = validate_paths(world, started(world)[0].grid.positions(native.cells), require_goals=native.solved)
+    assert report.valid and report.reached == native.solved, str(report)
+
+
+def test_more_pibt_runs_never_make_the_first_step_dearer():
+    # the first run of a successor is the one-run search's, so the kept one costs at most as much
+    for seed in range(4):
+        world = random_world(np.random.default_rng([5, seed]), 2, 16, 0.2, 60)
+        costs = []
+        for samples in (1, 4):
+            env, ranker, shield = started(world)
+            search = lacam_module.LacamSearch(env, ranker, shield, 256, samples=samples)
+            root = search.node(env.occ.cells.copy(), None)
+            cells = search.successor(root)
+            costs.append(search.successor_cost(root.cells, cells))
+        assert costs[1] <= costs[0]
 
 
 def test_a_budget_of_nodes_a_step_limit_and_another_seed_agree():
