@@ -105,6 +105,10 @@ def eval_cmd(
                                               "distances to the goals kept (LaCAM3's Monte-Carlo configuration "
                                               "generation; a network ranks each run). \\[default: 1]",
                                               INFERENCE)] = None,
+    refine_time_limit: Annotated[float | None, _opt("With --shield lacam: seconds after which the refinement stops, "
+                                                    "--lacam-refine's rounds done or not (an anytime budget: the "
+                                                    "plan then depends on the machine's speed). \\[default: no "
+                                                    "clock]", INFERENCE)] = None,
     progress_rule: Annotated[str | None, _opt("With --shield lacam: a rule the search applies to every configuration "
                                               "it generates (primalctl/planning/rules/): 'deadlock', LaGAT's "
                                               "deadlock detection. \\[default: none]", INFERENCE)] = None,
@@ -178,7 +182,7 @@ def eval_cmd(
     given = dict(options_from_yaml(config)) if config is not None else {}
     flags = {"policy": policy, "checkpoint": checkpoint, "pred_step": pred_step, "heuristic": heuristic, "view": view,
              "shield": shield, "lacam_nodes": lacam_nodes, "time_limit": time_limit, "lacam_refine": lacam_refine,
-             "lacam_samples": lacam_samples,
+             "lacam_samples": lacam_samples, "refine_time_limit": refine_time_limit,
              "progress_rule": progress_rule, "sample": sample, "temperature": temperature, "device": device,
              "bf16": bf16}
     given.update({k: v for k, v in flags.items() if v is not None})  # the command line over the file

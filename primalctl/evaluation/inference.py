@@ -37,8 +37,9 @@ class Inference:
     whatever it observes). ``lacam_nodes`` and ``time_limit``: the LaCAM search's budget (configurations, and
     seconds per episode: with ``time_limit`` alone the clock alone bounds it); ``lacam_refine``: rounds of
     refinement on the plan it finds; ``lacam_samples``: PIBT runs per successor configuration, the cheapest kept
-    (LaCAM3's Monte-Carlo configuration generation; 1: one); ``progress_rule``: a rule of ``planning.rules`` the
-    search applies to every configuration it generates (None: none)."""
+    (LaCAM3's Monte-Carlo configuration generation; 1: one); ``refine_time_limit``: seconds after which the
+    refinement stops, its rounds done or not (None: its rounds alone); ``progress_rule``: a rule of
+    ``planning.rules`` the search applies to every configuration it generates (None: none)."""
 
     policy: str = "model"
     dim: int = 2
@@ -55,6 +56,7 @@ class Inference:
     time_limit: float | None = None
     lacam_refine: int | None = None
     lacam_samples: int | None = None
+    refine_time_limit: float | None = None
     progress_rule: str | None = None
 
     @property
@@ -120,9 +122,11 @@ class Inference:
     def _budget_problem(self, shield: str) -> str | None:
         what = {"--lacam-nodes": "sets the budget", "--time-limit": "sets the budget",
                 "--lacam-refine": "refines the plans", "--lacam-samples": "sets the configuration generation",
+                "--refine-time-limit": "bounds the refinement",
                 "--progress-rule": "is a rule"}
         for flag, value in (("--lacam-nodes", self.lacam_nodes), ("--time-limit", self.time_limit),
                             ("--lacam-refine", self.lacam_refine), ("--lacam-samples", self.lacam_samples),
+                            ("--refine-time-limit", self.refine_time_limit),
                             ("--progress-rule", self.progress_rule)):
             if value is not None and shield != "lacam":
                 return f"{flag} {what[flag]} of --shield lacam; add --shield lacam"
@@ -137,6 +141,11 @@ class Inference:
         if self.lacam_refine is not None and not 0 <= self.lacam_refine <= MAX_REFINE:
             return (f"--lacam-refine {self.lacam_refine} must be between 0 (off) and {MAX_REFINE:,} rounds "
                      f"(default {LACAM_REFINE})")
+        if self.refine_time_limit is not None and not 0 < self.refine_time_limit < math.inf:
+            return (f"--refine-time-limit {self.refine_time_limit:g} must be a number of seconds above 0 (leave it "
+                    "out: --lacam-refine's rounds alone bound the refinement)")
+        if self.refine_time_limit is not None and self.lacam_refine == 0:
+            return "--refine-time-limit bounds the refinement, which --lacam-refine 0 turns off: drop one of them"
         if self.lacam_samples is not None and not 1 <= self.lacam_samples <= MAX_SAMPLES:
             return f"--lacam-samples {self.lacam_samples} must be between 1 and {MAX_SAMPLES} PIBT runs (default 1)"
         return None
@@ -158,6 +167,8 @@ class Inference:
         options["lacam_nodes"], options["time_limit"] = budget.nodes, budget.seconds
         if options["lacam_samples"] in (None, 1):  # one PIBT run, as before the option: older journals resume
             del options["lacam_samples"]
+        if options["refine_time_limit"] is None:
+            del options["refine_time_limit"]
         if self.policy == "model":
             path = Path(self.checkpoint) if self.checkpoint is not None else shipped_model_path(
                 self.dim, self.pred_step, bool(self.heuristic), self.view)

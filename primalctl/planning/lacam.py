@@ -292,15 +292,19 @@ def native_lacam(env: MAPFEnv, ranker: DistanceRanker, shield: PibtShield, budge
 REFINE_GROUP = 8  # agents replanned together in one round (Li et al. 2021's default neighbourhood size)
 
 
-def refine(env: MAPFEnv, result: SearchResult, rounds: int, seed: int, horizon: int) -> SearchResult:
+def refine(env: MAPFEnv, result: SearchResult, rounds: int, seed: int, horizon: int,
+           seconds: float | None = None) -> SearchResult:
     """``result``'s plan with a sum of costs lowered by ``rounds`` rounds of large neighbourhood search (see the
     module), its new paths ending within ``horizon`` steps; unsolved plans and ``rounds`` 0 come back as they are.
-    Deterministic for a given ``seed``; the refined plan is valid under the collision model by construction."""
+    Deterministic for a given ``seed``; with ``seconds``, it also stops once that much wall time has passed (then
+    how many rounds ran depends on the machine). The refined plan is valid under the collision model by
+    construction."""
     if not result.solved or rounds == 0:
         return result
     horizon = max(horizon, len(result.cells) - 1)
     plan, _, _, _, before, after = _native.refine_plan(env.grid.blocked, env.grid.pad,
                                                        np.ascontiguousarray(result.cells, dtype=np.int64),
                                                        np.ascontiguousarray(env.goal_cells, dtype=np.int64),
-                                                       env.goal_distances(), horizon, rounds, REFINE_GROUP, seed)
+                                                       env.goal_distances(), horizon, rounds, REFINE_GROUP, seed,
+                                                       -1.0 if seconds is None else seconds)
     return SearchResult(np.asarray(plan), True, result.nodes, (int(before), int(after)))

@@ -60,12 +60,14 @@ class Searched(BatchPolicy):
     replace_invalid = False
 
     def __init__(self, ranker: RankingPolicy, budget: SearchBudget, refine: int = 0, seed: int = 0,
-                 name: str | None = None, rules: Sequence[ProgressRule] = (), samples: int = 1) -> None:
+                 name: str | None = None, rules: Sequence[ProgressRule] = (), samples: int = 1,
+                 refine_seconds: float | None = None) -> None:
         self.ranker = ranker
         self.budget = budget
         self.samples = samples  # PIBT runs per successor configuration, the cheapest kept (``planning.lacam``)
         self.rules = list(rules)  # progress rules of the search (``planning.rules``)
         self.refine = refine
+        self.refine_seconds = refine_seconds  # the refinement's wall-time bound (None: its rounds alone)
         self.seed = seed
         self.shield = PibtShield(seed)
         self.name = name or f"{ranker.name}, LaCAM"
@@ -94,7 +96,8 @@ class Searched(BatchPolicy):
         """``found`` after ``rounds`` (None: this stage's ``refine``) rounds of LNS, drawn from a seed of this stage's
         and the world's (``episode_seed``)."""
         rounds = self.refine if rounds is None else rounds
-        return refine(env, found, rounds, episode_seed(self.seed + 2, env), env.config.max_steps - env.steps)
+        return refine(env, found, rounds, episode_seed(self.seed + 2, env), env.config.max_steps - env.steps,
+                      self.refine_seconds)
 
     def plan_for(self, env: MAPFEnv) -> SearchResult:
         """The plan this stage follows from where ``env``'s agents stand: the search's, refined."""
@@ -163,7 +166,10 @@ def shielded(ranker: RankingPolicy, inference: Any, name: str | None = None) -> 
         clock = f" {budget.seconds:g} s" if budget.seconds is not None else ""
         ruled = f" ({rule})" if rule else ""
         runs = f" x{samples} PIBT" if samples > 1 else ""
-        suffix = f", LaCAM{clock}{runs}{ruled}" + (f" + LNS {rounds}" if rounds else "")
+        seconds = inference.refine_time_limit
+        lns = f" + LNS {rounds}" + (f" {seconds:g} s" if seconds is not None else "") if rounds else ""
+        suffix = f", LaCAM{clock}{runs}{ruled}{lns}"
         rules = [progress_rule(rule)] if rule else []
-        return Searched(ranker, budget, rounds, name=name and f"{name}{suffix}", rules=rules, samples=samples)
+        return Searched(ranker, budget, rounds, name=name and f"{name}{suffix}", rules=rules, samples=samples,
+                        refine_seconds=seconds)
     return Shielded(ranker, name=name and f"{name}, PIBT shield")

@@ -92,6 +92,22 @@ def test_same_seed_same_plan_and_unsolved_or_zero_rounds_untouched():
     assert refine(env, partial, 40, seed=3, horizon=256) is partial
 
 
+def test_a_time_limit_stops_the_rounds_and_a_loose_one_changes_nothing():
+    from primalctl import _native
+
+    world = random_world(np.random.default_rng([7, 2, 1]), 2, 20, 0.2, 48)
+    env, found = first_plan(world)
+    args = (env.grid.blocked, env.grid.pad, np.ascontiguousarray(found.cells, dtype=np.int64), env.goal_cells,
+            env.goal_distances(), 256, 40, 8, 3)
+    _, rounds, _, _, before, after = _native.refine_plan(*args, 0.0)  # the clock has run out before the first round
+    assert rounds == 0 and after == before
+    _, rounds, _, _, _, after = _native.refine_plan(*args, 60.0)
+    assert rounds == 40
+    bounded = refine(env, found, 40, seed=3, horizon=256, seconds=60.0)
+    np.testing.assert_array_equal(bounded.cells, refine(env, found, 40, seed=3, horizon=256).cells)
+    assert bounded.refined[1] == after < before
+
+
 def test_the_native_call_refuses_plans_that_do_not_end_on_the_goals():
     world = drawn("....", [[0, 0]], [[0, 3]])
     env = started(world)
