@@ -69,68 +69,6 @@ private:
     size_t size_ = 0;
 };
 
-// A map from keys to numbers, emptied in O(1) between searches as StampSet is (SIPP's earliest arrivals).
-class StampMap {
-public:
-    StampMap() { resize(1024); }
-
-    void clear() {
-        if (++stamp_ == 0) {
-            for (Slot& s : slots_) s.stamp = 0;
-            stamp_ = 1;
-        }
-        size_ = 0;
-    }
-
-    // the value of `key`, inserted as `fresh` when absent (then `added` is set)
-    int64_t& at(int64_t key, int64_t fresh, bool& added) {
-        if (2 * (size_ + 1) > slots_.size()) grow();
-        const size_t mask = slots_.size() - 1;
-        for (size_t h = fib_slot(key, shift_);; h = (h + 1) & mask) {
-            Slot& s = slots_[h];
-            if (s.stamp != stamp_) {
-                s = Slot{key, fresh, stamp_};
-                ++size_;
-                added = true;
-                return s.value;
-            }
-            if (s.key == key) {
-                added = false;
-                return s.value;
-            }
-        }
-    }
-
-private:
-    struct Slot {
-        int64_t key;
-        int64_t value;
-        uint32_t stamp;
-    };
-
-    void resize(size_t cap) {
-        slots_.assign(cap, Slot{0, 0, 0});
-        shift_ = 64;
-        for (size_t c = cap; c > 1; c >>= 1) --shift_;
-        stamp_ = 1;
-        size_ = 0;
-    }
-
-    void grow() {
-        std::vector<Slot> old;
-        for (const Slot& s : slots_)
-            if (s.stamp == stamp_) old.push_back(s);
-        resize(2 * slots_.size());
-        bool added = false;
-        for (const Slot& s : old) at(s.key, s.value, added);
-    }
-
-    std::vector<Slot> slots_;
-    int shift_ = 64;
-    uint32_t stamp_ = 1;
-    size_t size_ = 0;
-};
-
 // A map from keys to agents (-1: absent), with deletion by backward shift (no tombstones to slow probes down).
 class StateMap {
 public:

@@ -19,11 +19,11 @@ constexpr int64_t kMaxExpansions = 200000;  // space-time A* gives up on one age
 class Refiner {
 public:
     Refiner(const Grid& g, int64_t n, int64_t steps, const int64_t* plan, const int64_t* goals, const int32_t* dist,
-            int64_t horizon, bool sipp)
-        : g_(g), n_(n), horizon_(horizon), sipp_(sipp), taken_((horizon + 1) * g.volume), goals_(goals, goals + n),
+            int64_t horizon)
+        : g_(g), n_(n), horizon_(horizon), taken_((horizon + 1) * g.volume), goals_(goals, goals + n),
           goal_owner_(g.volume, -1),
           active_(n, 1), paths_(n), arrival_(n), visits_(n), dist_all_(dist), offsets_(g.n_actions()),
-          seen_bits_((horizon + 1) * g.volume), times_(sipp ? g.volume : 0) {
+          seen_bits_((horizon + 1) * g.volume) {
         for (int a = 0; a < g.n_actions(); ++a) offsets_[a] = g.action_offset(a);
         for (int64_t i = 0; i < n; ++i) {
             if (goal_owner_[goals[i]] >= 0) throw std::invalid_argument("two agents share a goal");
@@ -75,7 +75,7 @@ public:
             rest -= shortest_[i];
             // branch and bound: the group is kept only if cheaper, so this agent must arrive by `bound`
             const int64_t bound = std::min(horizon_, before - 1 - after - rest);
-            if (bound < shortest_[i] || !(sipp_ ? plan_sipp(i, old[k][0], bound) : plan_one(i, old[k][0], bound))) {
+            if (bound < shortest_[i] || !plan_one(i, old[k][0], bound)) {
                 failed = true;
                 break;
             }
@@ -158,10 +158,6 @@ private:
             const int64_t c = paths_[i][t];
             res_.set(key(t, c), static_cast<int32_t>(i));
             taken_.set(key(t, c));
-            if (sipp_) {
-                auto& at = times_[c];
-                at.insert(std::upper_bound(at.begin(), at.end(), t), t);
-            }
             const int32_t k = goal_owner_[c];
             if (k >= 0 && k != i) visits_[k].insert(t);
         }
@@ -173,10 +169,6 @@ private:
             const int64_t c = paths_[i][t];
             res_.erase(key(t, c));
             taken_.clear(key(t, c));
-            if (sipp_) {
-                auto& at = times_[c];
-                at.erase(std::lower_bound(at.begin(), at.end(), t));
-            }
             const int32_t k = goal_owner_[c];
             if (k >= 0 && k != i) visits_[k].erase(visits_[k].find(t));
         }
@@ -231,94 +223,6 @@ private:
         return false;
     }
 
-    // The first time from `from` on at which `cell` is free (nobody's path in the table on it, nor an agent resting
-    // on its goal there), and the last time of that free interval; false when it is never free again. Times are
-    // capped at kForever.
-    bool free_interval(int64_t cell, int64_t from, int64_t& first, int64_t& last) const {
-        const auto& at = times_[cell];
-        auto it = std::lower_bound(at.begin(), at.end(), from);
-        int64_t c = from;
-        while (it != at.end() && *it == c) {
-            ++c;
-            ++it;
-        }
-        int64_t rest = kForever;  // an agent home for good on this cell holds it from its arrival on
-        const int32_t k = goal_owner_[cell];
-        if (k >= 0 && active_[k]) rest = arrival_[k];
-        if (c >= rest) return false;
-        first = c;
-        last = std::min(it == at.end() ? kForever : *it, rest) - 1;
-        return true;
-    }
-
-    // Safe-interval path planning (SIPP: Phillips and Likhachev 2011) for agent i, the same problem as plan_one:
-    // a state is a cell and one of its free intervals, reached as early as possible; waiting is implicit. The
-    // earliest arrival in an interval dominates the later ones, so its plans cost what plan_one's cost. A move from
-    // u to v leaving at time t needs v free at t + 1 and, when v is held at t, the follow rule (may_follow).
-    bool plan_sipp(int64_t i, int64_t start, int64_t bound) {
-        const int64_t goal = goals_[i];
-        const int32_t* dist = dist_all_ + i * g_.volume;
-        if (dist[start] > bound) return false;
-        const int64_t last_visit = visits_[i].empty() ? -1 : *visits_[i].rbegin();
-        const int64_t floor = last_visit + 1;
-        if (floor > bound) return false;
-        auto f = [&](int64_t cell, int64_t t) { return std::max<int64_t>(t + dist[cell], floor); };
-        int64_t first = 0, last = 0;
-        if (!free_interval(start, 0, first, last) || first != 0) return false;
-        snodes_.assign(1, SNode{start, 0, last, -1});
-        open_.clear();
-        open_.push_back({rank(f(start, 0), 0), 0});
-        best_.clear();
-        int64_t expansions = 0;
-        while (!open_.empty() && expansions < kMaxExpansions) {
-            std::pop_heap(open_.begin(), open_.end(), std::greater<Entry>());
-            const int64_t idx = open_.back().node;
-            open_.pop_back();
-            const SNode cur = snodes_[idx];
-            if (cur.cell == goal && cur.t > last_visit) {
-                std::vector<int64_t> path(cur.t + 1);
-                for (int64_t k = idx; k >= 0;) {
-                    const SNode& nd = snodes_[k];
-                    const int64_t until = nd.parent >= 0 ? nd.t : 0;
-                    path[nd.t] = nd.cell;
-                    if (nd.parent < 0) break;
-                    const SNode& up = snodes_[nd.parent];
-                    for (int64_t t = up.t; t < until; ++t) path[t] = up.cell;  // waits, then the move
-                    k = nd.parent;
-                }
-                paths_[i] = std::move(path);
-                arrival_[i] = cur.t;
-                return true;
-            }
-            ++expansions;
-            const int64_t leave_by = std::min(cur.end, bound - 1);  // the latest departure
-            for (int64_t off : offsets_) {
-                if (off == 0) continue;
-                const int64_t next = cur.cell + off;
-                if (g_.blocked[next] || dist[next] < 0) continue;
-                for (int64_t from = cur.t + 1; from <= leave_by + 1;) {
-                    int64_t c = 0, d = 0;
-                    if (!free_interval(next, from, c, d) || c > leave_by + 1) break;
-                    from = d + 1;  // the interval after this one, next time round
-                    int64_t a = c;  // arrive at a, leaving at a - 1
-                    if (occupant(a - 1, next) >= 0 && !may_follow(a - 1, cur.cell, next)) ++a;  // one step later
-                    if (a > d || a - 1 > leave_by || a + dist[next] > bound) {
-                        if (a + dist[next] > bound) break;  // later intervals arrive later still
-                        continue;
-                    }
-                    bool added = false;  // the interval is known by its first time
-                    int64_t& known = best_.at(c * g_.volume + next, a, added);
-                    if (!added && known <= a) continue;
-                    known = a;
-                    snodes_.push_back({next, a, d, idx});
-                    open_.push_back({rank(f(next, a), a), static_cast<int64_t>(snodes_.size()) - 1});
-                    std::push_heap(open_.begin(), open_.end(), std::greater<Entry>());
-                }
-            }
-        }
-        return false;
-    }
-
     // The states the search has generated: one bit each where the bits cover the horizon (cleared by walking
     // the last search's nodes, which are exactly those states), else a hashed set.
     bool first_seen(int64_t k) {
@@ -338,13 +242,6 @@ private:
         int64_t t;
         int64_t parent;
     };
-    struct SNode {  // SIPP: a cell, the time it is reached, the end of its free interval, the node before
-        int64_t cell;
-        int64_t t;
-        int64_t end;
-        int64_t parent;
-    };
-    static constexpr int64_t kForever = int64_t{1} << 40;
     // The open list's order: least f, then latest t, then the node made first; f and t below 2^31 (the horizon).
     struct Entry {
         uint64_t rank;  // f in the high half, 2^32 - 1 - t in the low one
@@ -357,7 +254,6 @@ private:
 
     const Grid& g_;
     int64_t n_, horizon_;
-    bool sipp_;
     StateBits taken_;  // which (t, cell) res_ holds, for t up to the horizon
     std::vector<int64_t> goals_;
     std::vector<int32_t> goal_owner_;
@@ -373,22 +269,19 @@ private:
     std::vector<Entry> open_;
     StampSet seen_;       // ... when the bits do not
     StateBits seen_bits_;  // generated (t, cell) of the running search
-    std::vector<std::vector<int64_t>> times_;  // SIPP: per cell, the times some path in the table stands on it
-    std::vector<SNode> snodes_;
-    StampMap best_;  // SIPP: (interval, cell) -> the earliest arrival generated
 };
 
 }  // namespace
 
 RefineStats refine_plan(const Grid& g, int64_t n, int64_t steps, const int64_t* plan, const int64_t* goals,
                         const int32_t* dist, int64_t horizon, int64_t rounds, int64_t group, uint64_t seed, std::vector<int64_t>& out,
-                        int64_t& out_steps, double seconds, bool sipp) {
+                        int64_t& out_steps, double seconds) {
     using Clock = std::chrono::steady_clock;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(seconds >= 0.0 ? seconds : 0.0));
     if (steps < 0 || horizon < steps) throw std::invalid_argument("the horizon must be at least the plan's length");
     if (horizon >= (int64_t{1} << 31)) throw std::invalid_argument("the horizon must be below 2^31 steps");
-    Refiner r(g, n, steps, plan, goals, dist, horizon, sipp);
+    Refiner r(g, n, steps, plan, goals, dist, horizon);
     RefineStats s;
     s.cost_before = r.cost();
     std::mt19937_64 rng(seed);

@@ -35,11 +35,10 @@ struct RefineStats {
 // every agent on its goal (goals[n], distinct). dist: n x volume, each agent's distances to its goal (-1 where
 // unreachable). horizon (>= steps): the latest time a new path may end.
 // Runs `rounds` rounds of groups of `group` agents, drawn with `seed`, stopping sooner once `seconds` of wall time
-// have passed (< 0: no clock; a round under way is finished), each agent replanned with space-time A* or, with
-// `sipp`, safe-interval path planning (the same costs, fewer states where agents wait); writes the refined plan to `out`
+// have passed (< 0: no clock; a round under way is finished); writes the refined plan to `out`
 // ((out_steps + 1) x n) and returns what happened.
 RefineStats refine_plan(const Grid& g, int64_t n, int64_t steps, const int64_t* plan, const int64_t* goals,
                         const int32_t* dist, int64_t horizon, int64_t rounds, int64_t group, uint64_t seed, std::vector<int64_t>& out,
-                        int64_t& out_steps, double seconds = -1.0, bool sipp = false);
+                        int64_t& out_steps, double seconds = -1.0);
 
 }  // namespace primalctl
