@@ -14,6 +14,88 @@ namespace primalctl {
 
 namespace {
 
+// The A*'s open list: least f first, then latest t, then the node made first, as a binary heap of (f, -t, node)
+// would pop them, in amortised constant time. f never falls below the last popped one (the distance heuristic is
+// consistent), so entries wait in one bucket per f; when a bucket's turn comes, its entries (in the order they
+// were made) are dealt into one first-in-first-out list per t, and a child pushed with the current f (at t + 1,
+// above every t left there, and made after every node there) goes on top.
+class OpenList {
+public:
+    void clear(int64_t f0) {
+        for (int64_t k : used_) buckets_[k].clear();
+        used_.clear();
+        for (int64_t t : dealt_) lists_[t].clear();
+        dealt_.clear();
+        f0_ = f0;
+        current_ = -1;
+        top_ = -1;
+        size_ = 0;
+    }
+
+    bool empty() const { return size_ == 0; }
+
+    void push(int64_t f, int64_t t, int64_t node) {
+        ++size_;
+        const int64_t k = f - f0_;
+        if (k <= current_) return put(t, node);  // (below it only if the heuristic were inconsistent)
+        if (k >= static_cast<int64_t>(buckets_.size())) buckets_.resize(k + 1);
+        if (buckets_[k].empty()) used_.push_back(k);
+        buckets_[k].push_back({t, node});
+    }
+
+    int64_t pop() {
+        while (top_ < 0 || lists_[top_].head == lists_[top_].nodes.size()) {
+            if (top_ >= 0) {
+                --top_;
+                continue;
+            }
+            deal_next();
+        }
+        --size_;
+        List& l = lists_[top_];
+        return l.nodes[l.head++];
+    }
+
+private:
+    struct Item {
+        int64_t t;
+        int64_t node;
+    };
+    struct List {
+        std::vector<int64_t> nodes;
+        size_t head = 0;
+        void clear() {
+            nodes.clear();
+            head = 0;
+        }
+    };
+
+    void put(int64_t t, int64_t node) {
+        if (t >= static_cast<int64_t>(lists_.size())) lists_.resize(t + 1);
+        List& l = lists_[t];
+        if (l.nodes.empty()) dealt_.push_back(t);
+        l.nodes.push_back(node);
+        top_ = std::max(top_, t);
+    }
+
+    // The next bucket with entries becomes the current one (every list of the last one is empty by now).
+    void deal_next() {
+        for (int64_t t : dealt_) lists_[t].clear();
+        dealt_.clear();
+        int64_t k = current_ + 1;
+        while (buckets_[k].empty()) ++k;  // the caller pops only while entries remain
+        current_ = k;
+        for (const Item& it : buckets_[k]) put(it.t, it.node);
+        buckets_[k].clear();
+    }
+
+    std::vector<std::vector<Item>> buckets_;  // by f - f0
+    std::vector<int64_t> used_;               // buckets holding entries
+    std::vector<List> lists_;                 // the current bucket's entries by t
+    std::vector<int64_t> dealt_;              // lists holding entries
+    int64_t f0_ = 0, current_ = -1, top_ = -1, size_ = 0;
+};
+
 constexpr int64_t kMaxExpansions = 200000;  // space-time A* gives up on one agent after this many expansions
 
 class Refiner {
@@ -189,14 +271,12 @@ private:
         // every way to (t, cell) costs t: the first one generated is as good as any
         forget_seen();
         nodes_.assign(1, Node{start, 0, -1});
-        open_.clear();
-        open_.push_back({rank(f(start, 0), 0), 0});
+        open_.clear(f(start, 0));
+        open_.push(f(start, 0), 0, 0);
         first_seen(key(0, start));
         int64_t expansions = 0;
         while (!open_.empty() && expansions < kMaxExpansions) {
-            std::pop_heap(open_.begin(), open_.end(), std::greater<Entry>());
-            const int64_t idx = open_.back().node;
-            open_.pop_back();
+            const int64_t idx = open_.pop();
             const Node cur = nodes_[idx];
             if (cur.cell == goal && cur.t > last_visit) {
                 std::vector<int64_t> path(cur.t + 1);
@@ -216,8 +296,7 @@ private:
                 const int64_t k = key(cur.t + 1, next);
                 if (!first_seen(k)) continue;
                 nodes_.push_back({next, cur.t + 1, idx});
-                open_.push_back({rank(f(next, cur.t + 1), cur.t + 1), static_cast<int64_t>(nodes_.size()) - 1});
-                std::push_heap(open_.begin(), open_.end(), std::greater<Entry>());
+                open_.push(f(next, cur.t + 1), cur.t + 1, static_cast<int64_t>(nodes_.size()) - 1);
             }
         }
         return false;
@@ -242,16 +321,6 @@ private:
         int64_t t;
         int64_t parent;
     };
-    // The open list's order: least f, then latest t, then the node made first; f and t below 2^31 (the horizon).
-    struct Entry {
-        uint64_t rank;  // f in the high half, 2^32 - 1 - t in the low one
-        int64_t node;
-        bool operator>(const Entry& o) const { return rank != o.rank ? rank > o.rank : node > o.node; }
-    };
-    static uint64_t rank(int64_t f, int64_t t) {
-        return (static_cast<uint64_t>(f) << 32) | (0xFFFFFFFFull - static_cast<uint64_t>(t));
-    }
-
     const Grid& g_;
     int64_t n_, horizon_;
     StateBits taken_;  // which (t, cell) res_ holds, for t up to the horizon
@@ -266,7 +335,7 @@ private:
     const int32_t* dist_all_;  // n x volume: each agent's distances to its goal (-1: unreachable)
     std::vector<int64_t> offsets_;
     std::vector<Node> nodes_;  // the A*'s scratch, kept between searches
-    std::vector<Entry> open_;
+    OpenList open_;
     StampSet seen_;       // ... when the bits do not
     StateBits seen_bits_;  // generated (t, cell) of the running search
 };
