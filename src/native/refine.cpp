@@ -97,6 +97,7 @@ private:
 };
 
 constexpr int64_t kMaxExpansions = 200000;  // space-time A* gives up on one agent after this many expansions
+constexpr int64_t kMaxDenseStates = int64_t{1} << 25;  // the reservation table one slot per (t, cell) up to 128 MB
 
 class Refiner {
 public:
@@ -106,6 +107,8 @@ public:
           goal_owner_(g.volume, -1),
           active_(n, 1), paths_(n), arrival_(n), visits_(n), dist_all_(dist), offsets_(g.n_actions()),
           seen_bits_((horizon + 1) * g.volume) {
+        const int64_t states = (horizon + 1) * g.volume;
+        if (states <= kMaxDenseStates) dense_.assign(static_cast<size_t>(states), -1);
         for (int a = 0; a < g.n_actions(); ++a) offsets_[a] = g.action_offset(a);
         for (int64_t i = 0; i < n; ++i) {
             if (goal_owner_[goals[i]] >= 0) throw std::invalid_argument("two agents share a goal");
@@ -121,7 +124,7 @@ public:
         }
         size_t entries = 0;
         for (const auto& p : paths_) entries += p.size();
-        res_.reserve(entries);
+        if (dense_.empty()) res_.reserve(entries);
         shortest_.resize(n);
         for (int64_t i = 0; i < n; ++i) {
             shortest_[i] = dist[i * g.volume + paths_[i][0]];
@@ -211,7 +214,7 @@ private:
     // Who stands on `cell` at time t among the agents whose paths are in the table (-1: nobody).
     int64_t occupant(int64_t t, int64_t cell) const {
         const int64_t at = key(t, cell);
-        const int32_t j = taken_.maybe(at) ? res_.find(at) : -1;
+        const int32_t j = !taken_.maybe(at) ? -1 : dense_.empty() ? res_.find(at) : dense_[at];
         if (j >= 0) return j;
         const int32_t k = goal_owner_[cell];
         return (k >= 0 && active_[k] && t > arrival_[k]) ? k : -1;
@@ -238,7 +241,8 @@ private:
         active_[i] = 1;
         for (int64_t t = 0; t <= arrival_[i]; ++t) {
             const int64_t c = paths_[i][t];
-            res_.set(key(t, c), static_cast<int32_t>(i));
+            if (dense_.empty()) res_.set(key(t, c), static_cast<int32_t>(i));
+            else dense_[key(t, c)] = static_cast<int32_t>(i);
             taken_.set(key(t, c));
             const int32_t k = goal_owner_[c];
             if (k >= 0 && k != i) visits_[k].insert(t);
@@ -249,7 +253,8 @@ private:
         active_[i] = 0;
         for (int64_t t = 0; t <= arrival_[i]; ++t) {
             const int64_t c = paths_[i][t];
-            res_.erase(key(t, c));
+            if (dense_.empty()) res_.erase(key(t, c));
+            else dense_[key(t, c)] = -1;
             taken_.clear(key(t, c));
             const int32_t k = goal_owner_[c];
             if (k >= 0 && k != i) visits_[k].erase(visits_[k].find(t));
@@ -331,7 +336,8 @@ private:
     std::vector<int64_t> arrival_;
     std::vector<int64_t> shortest_;  // each agent's distance from its start to its goal
     std::vector<std::multiset<int64_t>> visits_;  // per agent: times others stand on its goal
-    StateMap res_;  // (t, cell) -> agent, up to each agent's arrival
+    StateMap res_;  // (t, cell) -> agent, up to each agent's arrival, where the states are too many for ...
+    std::vector<int32_t> dense_;  // ... one slot each (-1: nobody), which a look-up reads without probing
     const int32_t* dist_all_;  // n x volume: each agent's distances to its goal (-1: unreachable)
     std::vector<int64_t> offsets_;
     std::vector<Node> nodes_;  // the A*'s scratch, kept between searches
