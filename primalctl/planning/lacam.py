@@ -169,10 +169,6 @@ class LacamSearch:
         fixed = np.full(n, -1, dtype=np.int64)
         for agent, cell in constraint:
             fixed[agent] = cell
-        if self.samples == 1:  # one PIBT run: nothing to choose between
-            self.env.occ.place(top.cells)  # the shield needs only who stands where
-            actions, valid = constrained_actions(self.env, top.prefs, top.order, fixed)
-            return top.cells + self.offsets[actions] if valid else None
         best, least = None, None
         for k in range(self.samples):
             prefs = top.prefs if k == 0 else self.redrawn(top)
@@ -181,6 +177,8 @@ class LacamSearch:
             if not valid:
                 continue
             cells = top.cells + self.offsets[actions]
+            if self.samples == 1:  # one PIBT run: nothing to choose between
+                return cells
             cost = self.successor_cost(top.cells, cells)
             if least is None or cost < least:
                 best, least = cells, cost

@@ -162,7 +162,7 @@ def shielded(ranker: RankingPolicy, inference: Any, name: str | None = None) -> 
     rounds of large neighbourhood search); a time limit and a rule show in the name."""
     if inference.shield == "lacam":
         budget, rounds, rule = inference.budget, inference.lacam_refine, inference.progress_rule
-        samples = inference.lacam_samples or 1
+        samples = inference.lacam_samples
         clock = f" {budget.seconds:g} s" if budget.seconds is not None else ""
         ruled = f" ({rule})" if rule else ""
         runs = f" x{samples} PIBT" if samples > 1 else ""

@@ -83,7 +83,7 @@ public:
         : p_(p), g_(*p.grid), n_(p.n), m_(g_.n_actions()), ranker_(g_, p.n, p.dist, rng),
           swap_{p.dist, p.goals}, occ_(static_cast<size_t>(g_.volume), 0), reserved_(occ_.size(), 0),
           fixed_(static_cast<size_t>(n_), -1), prefs_(static_cast<size_t>(n_ * m_)), actions_(fixed_.size()),
-          placed_(p.start, p.start + n_), drawn_(static_cast<size_t>(n_ * m_)) {
+          placed_(p.start, p.start + n_), drawn_(p.samples > 1 ? static_cast<size_t>(n_ * m_) : 0) {
         constraints_.push_back({-1, 0, -1, -1});  // the root of every tree: no constraint
         for (int64_t i = 0; i < n_; ++i) occ_[placed_[i]] = static_cast<int32_t>(i + 1);
     }
@@ -219,7 +219,7 @@ private:
             const ShieldStats s = pibt_shield(g_, n_, top.cells.data(), occ_.data(), prefs_.data(), m_,
                                               top.order.data(), reserved_.data(), actions_.data(), fixed_.data(), &swap_);
             if (!s.valid) continue;
-            const int64_t cost = successor_cost(top.cells.data());
+            const int64_t cost = p_.samples == 1 ? 0 : successor_cost(top.cells.data());  // one run: no choice
             if (!found || cost < best) {
                 found = true;
                 best = cost;

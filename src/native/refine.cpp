@@ -97,7 +97,32 @@ private:
 };
 
 constexpr int64_t kMaxExpansions = 200000;  // space-time A* gives up on one agent after this many expansions
-constexpr int64_t kMaxDenseStates = int64_t{1} << 25;  // the reservation table one slot per (t, cell) up to 128 MB
+
+// (t, cell) -> the agent whose path stands there (-1: nobody): one int32 slot per state where the states number at
+// most 2^25 (128 MB), read without probing; beyond, the hashed StateMap.
+class Reservations {
+public:
+    explicit Reservations(int64_t states) {
+        if (states <= kMaxDense) dense_.assign(static_cast<size_t>(states), -1);
+    }
+    void reserve(size_t entries) {
+        if (dense_.empty()) map_.reserve(entries);
+    }
+    int32_t find(int64_t key) const { return dense_.empty() ? map_.find(key) : dense_[key]; }
+    void set(int64_t key, int32_t agent) {
+        if (dense_.empty()) map_.set(key, agent);
+        else dense_[key] = agent;
+    }
+    void erase(int64_t key) {
+        if (dense_.empty()) map_.erase(key);
+        else dense_[key] = -1;
+    }
+
+private:
+    static constexpr int64_t kMaxDense = int64_t{1} << 25;
+    std::vector<int32_t> dense_;
+    StateMap map_;
+};
 
 class Refiner {
 public:
@@ -105,10 +130,9 @@ public:
             int64_t horizon)
         : g_(g), n_(n), horizon_(horizon), taken_((horizon + 1) * g.volume), goals_(goals, goals + n),
           goal_owner_(g.volume, -1),
-          active_(n, 1), paths_(n), arrival_(n), visits_(n), dist_all_(dist), offsets_(g.n_actions()),
+          active_(n, 1), paths_(n), arrival_(n), visits_(n), res_((horizon + 1) * g.volume), dist_all_(dist),
+          offsets_(g.n_actions()),
           seen_bits_((horizon + 1) * g.volume) {
-        const int64_t states = (horizon + 1) * g.volume;
-        if (states <= kMaxDenseStates) dense_.assign(static_cast<size_t>(states), -1);
         for (int a = 0; a < g.n_actions(); ++a) offsets_[a] = g.action_offset(a);
         for (int64_t i = 0; i < n; ++i) {
             if (goal_owner_[goals[i]] >= 0) throw std::invalid_argument("two agents share a goal");
@@ -124,7 +148,7 @@ public:
         }
         size_t entries = 0;
         for (const auto& p : paths_) entries += p.size();
-        if (dense_.empty()) res_.reserve(entries);
+        res_.reserve(entries);
         shortest_.resize(n);
         for (int64_t i = 0; i < n; ++i) {
             shortest_[i] = dist[i * g.volume + paths_[i][0]];
@@ -214,7 +238,7 @@ private:
     // Who stands on `cell` at time t among the agents whose paths are in the table (-1: nobody).
     int64_t occupant(int64_t t, int64_t cell) const {
         const int64_t at = key(t, cell);
-        const int32_t j = !taken_.maybe(at) ? -1 : dense_.empty() ? res_.find(at) : dense_[at];
+        const int32_t j = taken_.maybe(at) ? res_.find(at) : -1;
         if (j >= 0) return j;
         const int32_t k = goal_owner_[cell];
         return (k >= 0 && active_[k] && t > arrival_[k]) ? k : -1;
@@ -241,8 +265,7 @@ private:
         active_[i] = 1;
         for (int64_t t = 0; t <= arrival_[i]; ++t) {
             const int64_t c = paths_[i][t];
-            if (dense_.empty()) res_.set(key(t, c), static_cast<int32_t>(i));
-            else dense_[key(t, c)] = static_cast<int32_t>(i);
+            res_.set(key(t, c), static_cast<int32_t>(i));
             taken_.set(key(t, c));
             const int32_t k = goal_owner_[c];
             if (k >= 0 && k != i) visits_[k].insert(t);
@@ -253,8 +276,7 @@ private:
         active_[i] = 0;
         for (int64_t t = 0; t <= arrival_[i]; ++t) {
             const int64_t c = paths_[i][t];
-            if (dense_.empty()) res_.erase(key(t, c));
-            else dense_[key(t, c)] = -1;
+            res_.erase(key(t, c));
             taken_.clear(key(t, c));
             const int32_t k = goal_owner_[c];
             if (k >= 0 && k != i) visits_[k].erase(visits_[k].find(t));
@@ -336,8 +358,7 @@ private:
     std::vector<int64_t> arrival_;
     std::vector<int64_t> shortest_;  // each agent's distance from its start to its goal
     std::vector<std::multiset<int64_t>> visits_;  // per agent: times others stand on its goal
-    StateMap res_;  // (t, cell) -> agent, up to each agent's arrival, where the states are too many for ...
-    std::vector<int32_t> dense_;  // ... one slot each (-1: nobody), which a look-up reads without probing
+    Reservations res_;  // (t, cell) -> agent, up to each agent's arrival
     const int32_t* dist_all_;  // n x volume: each agent's distances to its goal (-1: unreachable)
     std::vector<int64_t> offsets_;
     std::vector<Node> nodes_;  // the A*'s scratch, kept between searches
