@@ -90,8 +90,9 @@ def eval_cmd(
                                        "'none' (each agent's first choice, applied in index order: PRIMAL's test). "
                                        "\\[default: lacam; none for shortest-path]", INFERENCE)] = None,
     lacam_nodes: Annotated[int | None, _opt("With --shield lacam: configurations the search may generate per "
-                                            "episode (one network evaluation each). \\[default: 2000; with "
-                                            "--time-limit alone: no bound]", INFERENCE)] = None,
+                                            "episode (one network evaluation each). \\[default: 2000 per 256 "
+                                            "steps of the step limit, at least 2000; with --time-limit alone: no "
+                                            "bound]", INFERENCE)] = None,
     time_limit: Annotated[float | None, _opt("With --shield lacam: seconds of wall time the search may take per "
                                              "episode, beside --lacam-nodes (it stops at whichever comes first; "
                                              "without a plan by then the episode is unsolved, as when the nodes run "
@@ -105,6 +106,11 @@ def eval_cmd(
                                               "distances to the goals kept (LaCAM3's Monte-Carlo configuration "
                                               "generation; a network ranks each run). \\[default: 1]",
                                               INFERENCE)] = None,
+    lacam_restart: Annotated[int | None, _opt("With --shield lacam: configurations of the search's first try; a try "
+                                              "without a plan is followed by a fresh one from the start, twice as "
+                                              "large, with PIBT's priorities drawn anew, while --lacam-nodes and "
+                                              "--time-limit last (0: one search with the whole budget). \\[default: "
+                                              "1000]", INFERENCE)] = None,
     refine_time_limit: Annotated[float | None, _opt("With --shield lacam: seconds after which the refinement stops, "
                                                     "--lacam-refine's rounds done or not (an anytime budget: the "
                                                     "plan then depends on the machine's speed). \\[default: no "
@@ -182,7 +188,7 @@ def eval_cmd(
     given = dict(options_from_yaml(config)) if config is not None else {}
     flags = {"policy": policy, "checkpoint": checkpoint, "pred_step": pred_step, "heuristic": heuristic, "view": view,
              "shield": shield, "lacam_nodes": lacam_nodes, "time_limit": time_limit, "lacam_refine": lacam_refine,
-             "lacam_samples": lacam_samples, "refine_time_limit": refine_time_limit,
+             "lacam_samples": lacam_samples, "refine_time_limit": refine_time_limit, "lacam_restart": lacam_restart,
              "progress_rule": progress_rule, "sample": sample, "temperature": temperature, "device": device,
              "bf16": bf16}
     given.update({k: v for k, v in flags.items() if v is not None})  # the command line over the file

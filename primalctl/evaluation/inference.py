@@ -15,7 +15,7 @@ from pathlib import Path
 from primalctl.config import load_config, read_yaml, to_dict
 from primalctl.errors import ConfigError
 from primalctl.evaluation.errors import EvaluationError
-from primalctl.planning.lacam import LACAM_NODES, SearchBudget
+from primalctl.planning.lacam import LACAM_NODES, LACAM_RESTART_NODES, NODES_STEPS, SearchBudget
 from primalctl.planning.rules import rule_names
 
 POLICIES = ("model", "pibt", "shortest-path")
@@ -38,8 +38,10 @@ class Inference:
     seconds per episode: with ``time_limit`` alone the clock alone bounds it); ``lacam_refine``: rounds of
     refinement on the plan it finds; ``lacam_samples``: PIBT runs per successor configuration, the cheapest kept
     (LaCAM3's Monte-Carlo configuration generation; 1: one); ``refine_time_limit``: seconds after which the
-    refinement stops, its rounds done or not (None: its rounds alone); ``progress_rule``: a rule of
-    ``planning.rules`` the search applies to every configuration it generates (None: none)."""
+    refinement stops, its rounds done or not (None: its rounds alone); ``lacam_restart``: configurations of the
+    search's first try before it restarts with other priorities and twice as many (0: no restarts);
+    ``progress_rule``: a rule of ``planning.rules`` the search applies to every configuration it generates (None:
+    none)."""
 
     policy: str = "model"
     dim: int = 2
@@ -57,14 +59,15 @@ class Inference:
     lacam_refine: int | None = None
     lacam_samples: int | None = None
     refine_time_limit: float | None = None
+    lacam_restart: int | None = None
     progress_rule: str | None = None
 
     @property
     def budget(self) -> SearchBudget:
-        """The LaCAM search's budget: the default node budget where neither bound is given, none where only the
-        time limit is."""
+        """The LaCAM search's budget: the default node budget where neither bound is given (growing with the step
+        limit: ``SearchBudget.grows``), none where only the time limit is."""
         if self.time_limit is None:
-            return SearchBudget() if self.lacam_nodes is None else SearchBudget(self.lacam_nodes)
+            return SearchBudget(grows=True) if self.lacam_nodes is None else SearchBudget(self.lacam_nodes)
         return SearchBudget(self.lacam_nodes, self.time_limit)
 
     def _shield(self) -> str:
@@ -85,8 +88,10 @@ class Inference:
         heuristic = model and (self.dim == 2 and self.checkpoint is None if self.heuristic is None else self.heuristic)
         refine = (LACAM_REFINE if self.lacam_refine is None else self.lacam_refine) if shield == "lacam" else 0
         samples = (1 if self.lacam_samples is None else self.lacam_samples) if shield == "lacam" else 1
+        restart = LACAM_RESTART_NODES if self.lacam_restart is None else self.lacam_restart
+        restart = restart if shield == "lacam" else 0
         return replace(self, shield=shield, sample=sample, heuristic=heuristic, lacam_refine=refine,
-                       lacam_samples=samples,
+                       lacam_samples=samples, lacam_restart=restart,
                        checkpoint=None if self.checkpoint is None else str(self.checkpoint))
 
     def _problem(self) -> str | None:
@@ -122,12 +127,12 @@ class Inference:
     def _budget_problem(self, shield: str) -> str | None:
         what = {"--lacam-nodes": "sets the budget", "--time-limit": "sets the budget",
                 "--lacam-refine": "refines the plans", "--lacam-samples": "sets the configuration generation",
-                "--refine-time-limit": "bounds the refinement",
+                "--refine-time-limit": "bounds the refinement", "--lacam-restart": "restarts the search",
                 "--progress-rule": "is a rule"}
         for flag, value in (("--lacam-nodes", self.lacam_nodes), ("--time-limit", self.time_limit),
                             ("--lacam-refine", self.lacam_refine), ("--lacam-samples", self.lacam_samples),
                             ("--refine-time-limit", self.refine_time_limit),
-                            ("--progress-rule", self.progress_rule)):
+                            ("--lacam-restart", self.lacam_restart), ("--progress-rule", self.progress_rule)):
             if value is not None and shield != "lacam":
                 return f"{flag} {what[flag]} of --shield lacam; add --shield lacam"
         if self.progress_rule is not None and self.progress_rule not in rule_names():
@@ -146,6 +151,9 @@ class Inference:
                     "out: --lacam-refine's rounds alone bound the refinement)")
         if self.refine_time_limit is not None and self.lacam_refine == 0:
             return "--refine-time-limit bounds the refinement, which --lacam-refine 0 turns off: drop one of them"
+        if self.lacam_restart is not None and self.lacam_restart < 0:
+            return (f"--lacam-restart {self.lacam_restart} must be 0 (no restarts) or a number of configurations "
+                    f"(default {LACAM_RESTART_NODES})")
         if self.lacam_samples is not None and not 1 <= self.lacam_samples <= MAX_SAMPLES:
             return f"--lacam-samples {self.lacam_samples} must be between 1 and {MAX_SAMPLES} PIBT runs (default 1)"
         return None
@@ -165,10 +173,14 @@ class Inference:
         options = dataclasses.asdict(self)
         budget = self.budget
         options["lacam_nodes"], options["time_limit"] = budget.nodes, budget.seconds
+        if budget.grows:  # the default budget per NODES_STEPS steps of the step limit
+            options["lacam_nodes_steps"] = NODES_STEPS
         if options["lacam_samples"] in (None, 1):  # one PIBT run, as before the option: older journals resume
             del options["lacam_samples"]
         if options["refine_time_limit"] is None:
             del options["refine_time_limit"]
+        if options["lacam_restart"] in (None, 0):  # one search, as before the option: older journals resume
+            del options["lacam_restart"]
         if self.policy == "model":
             path = Path(self.checkpoint) if self.checkpoint is not None else shipped_model_path(
                 self.dim, self.pred_step, bool(self.heuristic), self.view)

@@ -32,7 +32,7 @@ def lacam_solution(world: World, *, max_nodes: int, rounds: int, max_steps: int,
     t0 = time.perf_counter()
     env = MAPFEnv(world=world, max_steps=max_steps, copy_obs=False)
     env.reset(options={"world": world})
-    stage = Searched(DistanceRanker(seed), SearchBudget(max_nodes), rounds, seed)
+    stage = Searched(DistanceRanker(seed), SearchBudget(max_nodes), rounds, seed, restart_nodes=None)
     stage.reset(env)
     found = stage.plan_for(env)
     if not found.solved:

@@ -54,16 +54,29 @@ _DROPPED = object()  # a configuration's memory let go (``LacamSearch.memory_of`
 
 STEPS_PER_NODE = 10  # search steps allowed per configuration of the budget (most steps generate none)
 LACAM_NODES = 2000  # configurations a search may generate unless its budget says otherwise (eval's --lacam-nodes)
+LACAM_RESTART_NODES = 1000  # configurations of a search's first try before it restarts (``shielded.Searched.search``)
+
+
+NODES_STEPS = 256  # with a growing budget, its nodes are per this many steps of the step limit (PRIMAL's least limit)
 
 
 @dataclass(frozen=True)
 class SearchBudget:
     """When a search without a plan stops: once it has generated ``nodes`` configurations (None: no bound; and at
     most ``STEPS_PER_NODE`` times as many search steps) or ``seconds`` of wall time after it started (None: no
-    clock), whichever comes first."""
+    clock), whichever comes first. ``grows``: ``nodes`` per ``NODES_STEPS`` steps of the episode's step limit, never
+    fewer than ``nodes`` (eval's default: a plan of a long-horizon world is as many configurations deep as it has
+    steps, so a fixed budget would buy it fewer tries than a short one)."""
 
     nodes: int | None = LACAM_NODES
     seconds: float | None = None
+    grows: bool = False
+
+    def nodes_for(self, max_steps: int) -> int | None:
+        """The configurations the budget allows an episode of ``max_steps`` steps."""
+        if self.nodes is None or not self.grows:
+            return self.nodes
+        return max(self.nodes, self.nodes * max_steps // NODES_STEPS)
 
     def __post_init__(self) -> None:
         if self.nodes is None and self.seconds is None:

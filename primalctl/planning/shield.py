@@ -95,8 +95,10 @@ class PibtShield:
         self.priority: np.ndarray | None = None
         self.base: np.ndarray | None = None
 
-    def reset(self, env: MAPFEnv) -> None:
-        rng = np.random.default_rng(episode_seed(self.seed, env))
+    def reset(self, env: MAPFEnv, draw: int = 0) -> None:
+        """The episode's starting priorities; ``draw`` k > 0: the k-th other draw of them (a search's restart)."""
+        seed = episode_seed(self.seed, env)
+        rng = np.random.default_rng(seed if draw == 0 else [seed, draw])
         n = env.config.num_agents
         self.base = rng.permutation(n).astype(np.float64) / max(n, 1)
         self.priority = self.base.copy()

@@ -9,6 +9,8 @@ own order.
 
 from __future__ import annotations
 
+import dataclasses
+import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -17,7 +19,7 @@ import numpy as np
 from primalctl.core.env import MAPFEnv
 from primalctl.core.observation import ObservationSpec
 from primalctl.planning.base import BatchPolicy, RankingPolicy
-from primalctl.planning.lacam import SearchBudget, SearchResult, lacam, refine
+from primalctl.planning.lacam import LACAM_RESTART_NODES, SearchBudget, SearchResult, lacam, refine
 from primalctl.planning.rules import ProgressRule, progress_rule
 from primalctl.planning.shield import PibtShield, distance_first, episode_seed
 
@@ -49,6 +51,11 @@ class Shielded(BatchPolicy):
         return self.shield(env, self.ranker.preferences(env, obs, info))
 
 
+def home(env: MAPFEnv, found: SearchResult) -> int:
+    """Agents on their goals at the end of ``found``'s plan."""
+    return int((found.cells[-1] == env.goal_cells).sum())
+
+
 class Searched(BatchPolicy):
     """A ranking policy planning with LaCAM (``planning.lacam``): at its first step of an episode it searches for a plan
     that brings the whole team home within the step limit and ``budget`` (configurations, each ranked by the policy,
@@ -61,8 +68,11 @@ class Searched(BatchPolicy):
 
     def __init__(self, ranker: RankingPolicy, budget: SearchBudget, refine: int = 0, seed: int = 0,
                  name: str | None = None, rules: Sequence[ProgressRule] = (), samples: int = 1,
-                 refine_seconds: float | None = None) -> None:
+                 refine_seconds: float | None = None, restart_nodes: int | None = LACAM_RESTART_NODES) -> None:
         self.ranker = ranker
+        # configurations of a search's first try; each try that finds no plan is followed by one twice as large with
+        # other PIBT priorities, while the budget lasts (None: one try with the whole budget)
+        self.restart_nodes = restart_nodes
         self.budget = budget
         self.samples = samples  # PIBT runs per successor configuration, the cheapest kept (``planning.lacam``)
         self.rules = list(rules)  # progress rules of the search (``planning.rules``)
@@ -88,9 +98,35 @@ class Searched(BatchPolicy):
 
     def search(self, env: MAPFEnv) -> SearchResult:
         """LaCAM's first plan (not refined) from where ``env``'s agents stand, within the step limit left and the
-        budget, with this stage's ranker, shield and progress rules (after ``reset(env)``)."""
-        return lacam(env, self.ranker, self.shield, self.budget, env.config.max_steps - env.steps, self.rules,
-                     self.samples)
+        budget, with this stage's ranker, shield and progress rules (after ``reset(env)``).
+
+        The search restarts (Gomes, Selman and Kautz, "Boosting combinatorial search through randomization", AAAI
+        1998): a depth-first search's time to a plan is heavy-tailed, and a try that has spent ``restart_nodes``
+        configurations without one is dropped for a fresh search from the start, with PIBT's priorities drawn anew
+        and twice the configurations, until the budget is spent. Without a plan, the best partial plan of any try
+        (the most agents on their goals); a try that generated every reachable configuration proves none exists."""
+        horizon = env.config.max_steps - env.steps
+        total, seconds = self.budget.nodes_for(env.config.max_steps), self.budget.seconds
+        t0 = time.perf_counter()
+        size = self.restart_nodes or total
+        best, spent, draw = None, 0, 0
+        while True:
+            left = None if seconds is None else seconds - (time.perf_counter() - t0)
+            nodes = size if total is None else (total - spent if size is None else min(size, total - spent))
+            if draw:
+                self.ranker.reset(env)
+                self.shield.reset(env, draw)
+            found = lacam(env, self.ranker, self.shield, SearchBudget(nodes, left), horizon, self.rules,
+                          self.samples)
+            spent += found.nodes
+            if best is None or found.solved or home(env, found) > home(env, best):
+                best = found
+            if found.solved or found.exhausted or self.restart_nodes is None or size is None:
+                break
+            if (total is not None and spent >= total) or (left is not None and time.perf_counter() - t0 >= seconds):
+                break
+            draw, size = draw + 1, 2 * size
+        return dataclasses.replace(best, nodes=spent)
 
     def refined(self, env: MAPFEnv, found: SearchResult, rounds: int | None = None) -> SearchResult:
         """``found`` after ``rounds`` (None: this stage's ``refine``) rounds of LNS, drawn from a seed of this stage's
@@ -171,5 +207,5 @@ def shielded(ranker: RankingPolicy, inference: Any, name: str | None = None) -> 
         suffix = f", LaCAM{clock}{runs}{ruled}{lns}"
         rules = [progress_rule(rule)] if rule else []
         return Searched(ranker, budget, rounds, name=name and f"{name}{suffix}", rules=rules, samples=samples,
-                        refine_seconds=seconds)
+                        refine_seconds=seconds, restart_nodes=inference.lacam_restart or None)
     return Shielded(ranker, name=name and f"{name}, PIBT shield")

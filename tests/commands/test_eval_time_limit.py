@@ -44,9 +44,12 @@ def test_the_fingerprint_holds_the_budget_as_it_binds():
     plain, plain_run = fingerprint()
     assert {k: plain[k] for k in ("shield", "lacam_nodes", "time_limit", "lacam_refine")} == {
         "shield": "lacam", "lacam_nodes": 2000, "time_limit": None, "lacam_refine": 1000}
+    assert plain["lacam_nodes_steps"] == 256  # the default grows with the step limit: 2000 per 256 steps
+    fixed = {k: v for k, v in plain.items() if k != "lacam_nodes_steps"}
     timed, timed_run = fingerprint(time_limit=1.5)
-    assert timed == {**plain, "lacam_nodes": None, "time_limit": 1.5}  # the clock alone bounds the search
+    assert timed == {**fixed, "lacam_nodes": None, "time_limit": 1.5}  # the clock alone bounds the search
     assert timed_run != plain_run
     both, _ = fingerprint(time_limit=1.5, lacam_nodes=300)
-    assert both == {**plain, "lacam_nodes": 300, "time_limit": 1.5}
-    assert fingerprint(lacam_nodes=2000)[1] == plain_run  # the default written out is the default
+    assert both == {**fixed, "lacam_nodes": 300, "time_limit": 1.5}
+    given, given_run = fingerprint(lacam_nodes=2000)
+    assert given == fixed and given_run != plain_run  # 2000 given stays 2000 at any step limit

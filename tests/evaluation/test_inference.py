@@ -15,7 +15,7 @@ def test_the_defaults_are_filled_in_once():
     model = Inference().resolved()
     assert (model.shield, model.sample, model.heuristic, model.lacam_refine) == (DEFAULT_SHIELD, True, True,
                                                                                  LACAM_REFINE)
-    assert model.budget == SearchBudget(LACAM_NODES, None)
+    assert model.budget == SearchBudget(LACAM_NODES, None, grows=True)
     assert Inference(dim=3).resolved().heuristic is False  # 3D: PRIMAL's observation
     unshielded = Inference(shield="none").resolved()
     assert (unshielded.sample, unshielded.lacam_refine) == (False, 0)  # greedy, nothing to refine

@@ -44,7 +44,7 @@ def test_the_fallback_plans_as_the_search_stage_does():
     solution = lacam_solution(world, max_nodes=2000, rounds=20, max_steps=128, seed=4)
     env = MAPFEnv(world=world, max_steps=128, copy_obs=False)
     env.reset(options={"world": world})
-    stage = Searched(DistanceRanker(4), SearchBudget(2000), refine=20, seed=4)
+    stage = Searched(DistanceRanker(4), SearchBudget(2000), refine=20, seed=4, restart_nodes=None)  # one search
     stage.reset(env)
     found = stage.plan_for(env)
     assert solution.status == "solved" and found.solved
