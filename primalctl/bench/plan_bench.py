@@ -24,7 +24,7 @@ def plan_stages(world, max_steps: int, rounds: int = LACAM_REFINE) -> dict[str, 
     env.reset(options={"world": world})
     env.goal_distances()
     t1 = time.perf_counter()
-    stage = Searched(DistanceRanker(), SearchBudget(LACAM_NODES), rounds)  # eval's --policy pibt search
+    stage = Searched(DistanceRanker(), SearchBudget(LACAM_NODES, grows=True), rounds)  # eval's --policy pibt search
     stage.reset(env)
     found = stage.search(env)
     t2 = time.perf_counter()

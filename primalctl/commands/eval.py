@@ -110,7 +110,7 @@ def eval_cmd(
                                               "without a plan is followed by a fresh one from the start, twice as "
                                               "large, with PIBT's priorities drawn anew, while --lacam-nodes and "
                                               "--time-limit last (0: one search with the whole budget). \\[default: "
-                                              "1000]", INFERENCE)] = None,
+                                              "1000, at least the step limit]", INFERENCE)] = None,
     refine_time_limit: Annotated[float | None, _opt("With --shield lacam: seconds after which the refinement stops, "
                                                     "--lacam-refine's rounds done or not (an anytime budget: the "
                                                     "plan then depends on the machine's speed). \\[default: no "

@@ -102,13 +102,15 @@ class Searched(BatchPolicy):
 
         The search restarts (Gomes, Selman and Kautz, "Boosting combinatorial search through randomization", AAAI
         1998): a depth-first search's time to a plan is heavy-tailed, and a try that has spent ``restart_nodes``
-        configurations without one is dropped for a fresh search from the start, with PIBT's priorities drawn anew
-        and twice the configurations, until the budget is spent. Without a plan, the best partial plan of any try
-        (the most agents on their goals); a try that generated every reachable configuration proves none exists."""
+        configurations (at least the step limit) without one is dropped for a fresh search from the start, with
+        PIBT's priorities drawn anew and twice the configurations, until the budget is spent. Without a plan, the
+        best partial plan of any try (the most agents on their goals); a try that generated every reachable
+        configuration proves none exists."""
         horizon = env.config.max_steps - env.steps
         total, seconds = self.budget.nodes_for(env.config.max_steps), self.budget.seconds
         t0 = time.perf_counter()
-        size = self.restart_nodes or total
+        # a first try at least as large as the step limit: a plan may need as many configurations as it has steps
+        size = max(self.restart_nodes, env.config.max_steps) if self.restart_nodes else total
         best, spent, draw = None, 0, 0
         while True:
             left = None if seconds is None else seconds - (time.perf_counter() - t0)

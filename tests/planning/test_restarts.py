@@ -34,18 +34,18 @@ def search(env: MAPFEnv, budget: SearchBudget, restart_nodes: int | None):
 
 def test_restarts_solve_a_maze_one_search_of_the_same_budget_does_not():
     # 15 agents in the shipped maze (a tree of corridors): one depth-first search spends all 3000 configurations in
-    # one part of the space; tries of 300, 600, 1200 ... with other priorities find a plan within the same budget
+    # one part of the space; tries of 600 (the step limit), 1200 ... with other priorities find a plan within it
     env = maze_env(15, 0, 1, 600)
     once = search(env, SearchBudget(3000), None)
     assert not once.solved and once.nodes == 3000
     again = search(env, SearchBudget(3000), 300)
-    assert again.solved and 300 < again.nodes <= 3000
+    assert again.solved and 600 < again.nodes <= 3000
     assert validate_paths(env.world, env.grid.positions(again.cells)).valid
 
 
 def test_restarts_stay_within_the_budget_and_keep_the_best_partial_plan():
-    env = maze_env(30, 9, 4242, 1192)
-    found = search(env, SearchBudget(2500), 200)  # tries of 200, 400, 800, then the 1100 left
+    env = maze_env(30, 9, 4242, 300)  # too few steps for this crowd
+    found = search(env, SearchBudget(2500), 200)  # tries of 300 (the step limit), 600, 1200, then the 400 left
     assert not found.solved and found.nodes == 2500
     home = int((found.cells[-1] == env.goal_cells).sum())
     single = search(env, SearchBudget(200), None)  # the first try alone
