@@ -82,7 +82,8 @@ def next_priority(priority: np.ndarray, base: np.ndarray, on_goal: np.ndarray) -
 class PibtShield:
     """PIBT's priorities over an episode, and the shield applied with them at every step.
 
-    As in PIBT, each agent starts with a distinct priority in [0, 1) drawn from the episode's seed (``base``); at
+    As in PIBT, each agent starts with a distinct priority in [0, 1), the larger the farther it stands from its goal,
+    equal distances ordered at random from the episode's seed (``base``); at
     every step an agent off its goal gains 1 and an agent on its goal falls back to its base, so agents still on
     their way come first, ordered by how long they have been on it, and ties never occur.
     """
@@ -96,11 +97,18 @@ class PibtShield:
         self.base: np.ndarray | None = None
 
     def reset(self, env: MAPFEnv, draw: int = 0) -> None:
-        """The episode's starting priorities; ``draw`` k > 0: the k-th other draw of them (a search's restart)."""
+        """The episode's starting priorities: the agents farther from their goals first, ties at random (PIBT's
+        reference order: Okumura et al., AIJ 2022, and LaCAM3's); ``draw`` k > 0: the k-th draw of an order at
+        random instead (a search's restart, which needs other orders than the distances give)."""
         seed = episode_seed(self.seed, env)
         rng = np.random.default_rng(seed if draw == 0 else [seed, draw])
         n = env.config.num_agents
-        self.base = rng.permutation(n).astype(np.float64) / max(n, 1)
+        ties = rng.permutation(n).astype(np.float64) / max(n, 1)
+        if draw == 0:
+            far = np.maximum(env.goal_distances()[np.arange(n), env.occ.cells], 0).astype(np.float64)
+            self.base = (far + ties) / (far.max(initial=0.0) + 1.0)
+        else:
+            self.base = ties
         self.priority = self.base.copy()
 
     def __call__(self, env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:

@@ -39,12 +39,12 @@ CASES = {
 
 # name: ((success, steps, sum of costs) per episode, sha256[:16] of the trajectories)
 RECORDED: dict[str, tuple[list[tuple[bool, int, int]], str]] = {
-    "2d-default": ([(True, 11, 71), (True, 12, 79)], "7fdd3df4073b7f53"),
-    "2d-first-plan": ([(True, 13, 81), (True, 22, 155)], "9ad69faed6e28b66"),
-    "2d-pibt-shield": ([(True, 13, 81), (True, 22, 155)], "9ad69faed6e28b66"),
+    "2d-default": ([(True, 11, 71), (True, 12, 79)], "5996a5fe38eb5053"),
+    "2d-first-plan": ([(True, 11, 77), (True, 12, 96)], "d8a56b85125d2bf8"),
+    "2d-pibt-shield": ([(True, 11, 77), (True, 12, 96)], "d8a56b85125d2bf8"),
     "2d-unshielded": ([(True, 18, 99), (False, 64, 359)], "318740f821ee406b"),
     "2d-pibt-alone": ([(True, 11, 71), (True, 12, 79)], "cdfd30b847e7353e"),
-    "2d-primalc": ([(True, 11, 71), (True, 12, 79)], "ca056c5b324911c2"),
+    "2d-primalc": ([(True, 11, 71), (True, 12, 79)], "b61563512339f4a9"),
     "3d-default": ([(True, 8, 45), (True, 13, 52)], "98bb88723d5fddca"),
     "3d-primalc-pibt-shield": ([(True, 8, 45), (True, 13, 52)], "6866cba8c4b0c315"),
     "3d-unshielded": ([(True, 8, 46), (True, 14, 55)], "81ff0860c9a6b094"),

@@ -146,7 +146,7 @@ class StayFirst(RankingPolicy):
 
 
 def test_deadlock_detection_lets_stuck_agents_rank_distance_first():
-    """With every agent ranking stay first, LaCAM's constraints alone move one agent per configuration and 1500
+    """With every agent ranking stay first, LaCAM's constraints alone move one agent per configuration and 6000
     configurations bring no team home; LaGAT's deadlock detection finds the agents that stand still among the
     same neighbours, ranks their moves distance first, and every team gets home on a valid plan."""
     for k in range(4):
@@ -155,7 +155,7 @@ def test_deadlock_detection_lets_stuck_agents_rank_distance_first():
             env = started(world)
             shield = PibtShield(0)
             shield.reset(env)
-            found = lacam(env, StayFirst(), shield, 1500, 256, rules=[progress_rule("deadlock")] if deadlock else ())
+            found = lacam(env, StayFirst(), shield, 6000, 256, rules=[progress_rule("deadlock")] if deadlock else ())
             assert found.solved is deadlock, (k, deadlock, found.nodes)
             report = validate_paths(world, env.grid.positions(found.cells), require_goals=found.solved)
             assert report.valid, str(report)

@@ -39,16 +39,16 @@ def both(world: World, budget: SearchBudget, max_depth: int = 256, seed: int = 0
 
 # (dim, side, density, agents, world seed, node budget): what the Python search makes of each, pinned.
 WORLDS = {
-    "2d-8-20%-12": ((2, 8, 0.2, 12, [2, 0]), 3000, True, 18),
-    "2d-10-30%-10-closed-corridor": ((2, 10, 0.3, 10, [2, 3]), 3000, False, 2719),  # the stack runs dry
-    "2d-8-20%-36-budget": ((2, 8, 0.2, 36, [2, 8, 4]), 100, False, 100),  # the node budget ends it (169 solve it)
-    "2d-16-30%-60-long": ((2, 16, 0.3, 60, [2, 16, 4]), 1500, True, 90),
-    "2d-16-30%-60-dry": ((2, 16, 0.3, 60, [2, 16, 3]), 1500, False, 760),
-    "2d-32-20%-64": ((2, 32, 0.2, 64, [2, 0]), 3000, True, 53),
-    "2d-12-0%-60": ((2, 12, 0.0, 60, [2, 1]), 3000, True, 21),
+    "2d-8-20%-12": ((2, 8, 0.2, 12, [2, 0]), 3000, True, 14),
+    "2d-10-30%-10-closed-corridor": ((2, 10, 0.3, 10, [2, 3]), 3000, False, 2597),  # the stack runs dry
+    "2d-8-20%-36-budget": ((2, 8, 0.2, 36, [2, 8, 4]), 50, False, 50),  # the node budget ends it (91 solve it)
+    "2d-16-30%-60-long": ((2, 16, 0.3, 60, [2, 16, 4]), 1500, True, 69),
+    "2d-16-30%-60-dry": ((2, 16, 0.3, 60, [2, 16, 3]), 1500, False, 1230),
+    "2d-32-20%-64": ((2, 32, 0.2, 64, [2, 0]), 3000, True, 44),
+    "2d-12-0%-60": ((2, 12, 0.0, 60, [2, 1]), 3000, True, 23),
     "3d-4-10%-8": ((3, 4, 0.1, 8, [3, 2]), 3000, True, 8),
-    "3d-5-20%-50": ((3, 5, 0.2, 50, [3, 5, 3]), 1500, True, 15),
-    "3d-4-0%-40": ((3, 4, 0.0, 40, [3, 4, 1]), 1500, True, 18),
+    "3d-5-20%-50": ((3, 5, 0.2, 50, [3, 5, 3]), 1500, True, 18),
+    "3d-4-0%-40": ((3, 4, 0.0, 40, [3, 4, 1]), 1500, True, 16),
 }
 
 
@@ -96,7 +96,7 @@ def test_more_pibt_runs_never_make_the_first_step_dearer():
 def test_a_budget_of_nodes_a_step_limit_and_another_seed_agree():
     world = room_and_a_swap()
     python, native, python_state, native_state = both(world, SearchBudget(300))
-    assert not native.solved and native.nodes == python.nodes == 230  # 3,000 search steps come first
+    assert not native.solved and native.nodes == python.nodes == 261  # 3,000 search steps come first
     np.testing.assert_array_equal(native.cells, python.cells)
     assert native_state == python_state
     world = random_world(np.random.default_rng([2, 16, 4]), 2, 16, 0.3, 60)

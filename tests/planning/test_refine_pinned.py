@@ -1,6 +1,6 @@
-"""Refinement on pinned worlds gives the plans the code gave before its reservation table changed (recorded
-then: the same rounds kept, the same sums of costs, the same cells, as a sha256 prefix of the int64 plan), and
-every refined plan is valid under the collision model."""
+"""Refinement on pinned worlds gives the plans recorded (re-recorded when the shield's starting priorities, and so the
+plans refined, changed: the same rounds kept, the same sums of costs, the same cells, as a sha256 prefix of the int64
+plan), and every refined plan is valid under the collision model."""
 
 import hashlib
 
@@ -17,10 +17,10 @@ from primalctl.planning.shield import DistanceRanker, PibtShield
 # (dim, size, density, agents, k): improved, failed, sum of costs before -> after, steps, plan sha256[:16];
 # 300 rounds of 8 agents, seed 1234 + k, horizon 512
 RECORDED = [
-    ((2, 20, 0.2, 48, 0), 42, 258, 1027, 704, 30, "d614ac690bcebe0a"),
-    ((2, 32, 0.1, 120, 1), 90, 210, 3724, 2798, 55, "36738f4c0491ad72"),
-    ((3, 8, 0.1, 40, 2), 9, 291, 347, 309, 13, "a556ed7410ab5e71"),
-    ((2, 64, 0.2, 400, 3), 238, 62, 28045, 23169, 116, "37eca1351a4a15d5"),
+    ((2, 20, 0.2, 48, 0), 36, 264, 864, 709, 28, "47b26f54b710d669"),
+    ((2, 32, 0.1, 120, 1), 92, 208, 3601, 2829, 53, "4c03b9e62f4eaced"),
+    ((3, 8, 0.1, 40, 2), 11, 289, 351, 309, 13, "21be00d1f7643d7c"),
+    ((2, 64, 0.2, 400, 3), 248, 52, 27287, 23051, 115, "5533b74fd4528159"),
 ]
 
 

@@ -33,9 +33,9 @@ def search(env: MAPFEnv, budget: SearchBudget, restart_nodes: int | None):
 
 
 def test_restarts_solve_a_maze_one_search_of_the_same_budget_does_not():
-    # 15 agents in the shipped maze (a tree of corridors): one depth-first search spends all 3000 configurations in
+    # 20 agents in the shipped maze (a tree of corridors): one depth-first search spends all 3000 configurations in
     # one part of the space; tries of 600 (the step limit), 1200 ... with other priorities find a plan within it
-    env = maze_env(15, 0, 1, 600)
+    env = maze_env(20, 1, 1, 600)
     once = search(env, SearchBudget(3000), None)
     assert not once.solved and once.nodes == 3000
     again = search(env, SearchBudget(3000), 300)
@@ -59,15 +59,19 @@ def test_a_search_that_solves_in_its_first_try_is_the_search_without_restarts():
     np.testing.assert_array_equal(with_restarts.cells, without.cells)
 
 
-def test_another_draw_of_the_priorities_is_another_order_and_draw_0_the_episodes():
+def test_the_first_priorities_put_the_farther_agents_first_and_a_restart_draws_an_order_at_random():
     env = maze_env(30, 0, 1, 600)
     shield = PibtShield(3)
     shield.reset(env)
     first = shield.base.copy()
+    far = env.goal_distances()[np.arange(30), env.occ.cells]
+    assert (np.diff(far[np.argsort(first)]) >= 0).all()  # by priority, the distances never fall
+    assert len(set(first)) == 30 and first.min() >= 0 and first.max() < 1  # distinct, in [0, 1)
     shield.reset(env, 0)
     np.testing.assert_array_equal(shield.base, first)
     shield.reset(env, 1)
-    assert sorted(shield.base) == sorted(first) and not np.array_equal(shield.base, first)
+    np.testing.assert_array_equal(np.sort(shield.base), np.arange(30) / 30)  # an order drawn at random
+    assert not np.array_equal(np.argsort(shield.base), np.argsort(first))
 
 
 def test_the_default_budget_grows_with_the_step_limit_and_a_given_one_does_not():
