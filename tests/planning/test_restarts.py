@@ -1,6 +1,7 @@
 """The search's restarts (``Searched.search``): a try that spends its configurations without a plan gives way to a
 fresh one with other PIBT priorities and twice the configurations, within the whole budget."""
 
+import time
 from pathlib import Path
 
 import numpy as np
@@ -88,3 +89,14 @@ def test_restart_options_are_checked():
         Inference(policy="pibt", lacam_restart=-1).resolved()
     with pytest.raises(EvaluationError, match="--lacam-restart restarts the search of --shield lacam"):
         Inference(policy="pibt", shield="pibt", lacam_restart=100).resolved()
+
+
+def test_with_a_clock_alone_the_tries_go_on_until_it_runs_out():
+    env = maze_env(30, 9, 4242, 300)  # too few steps for this crowd: no try finds a plan
+    t0 = time.perf_counter()
+    found = search(env, SearchBudget(None, 0.3), 200)
+    seconds = time.perf_counter() - t0
+    assert not found.solved and not found.exhausted
+    assert found.nodes > 300 + 600  # more than the first two tries (300: the step limit, then 600)
+    assert seconds >= 0.3  # the clock, not a node budget, ended it
+    assert seconds < 30.0  # very loose (the machine is shared): the point is that it ends at all
