@@ -108,13 +108,16 @@ class Searched(BatchPolicy):
         configuration proves none exists."""
         horizon = env.config.max_steps - env.steps
         total, seconds = self.budget.nodes_for(env.config.max_steps), self.budget.seconds
-        t0 = time.perf_counter()
+        if not self.restart_nodes:  # one try with the whole budget
+            return lacam(env, self.ranker, self.shield, SearchBudget(total, seconds), horizon, self.rules,
+                         self.samples)
+        deadline = None if seconds is None else time.perf_counter() + seconds
         # a first try at least as large as the step limit: a plan may need as many configurations as it has steps
-        size = max(self.restart_nodes, env.config.max_steps) if self.restart_nodes else total
+        size = max(self.restart_nodes, env.config.max_steps)
         best, spent, draw = None, 0, 0
         while True:
-            left = None if seconds is None else seconds - (time.perf_counter() - t0)
-            nodes = size if total is None else (total - spent if size is None else min(size, total - spent))
+            left = None if deadline is None else deadline - time.perf_counter()
+            nodes = size if total is None else min(size, total - spent)
             if draw:
                 self.ranker.reset(env)
                 self.shield.reset(env, draw)
@@ -123,9 +126,9 @@ class Searched(BatchPolicy):
             spent += found.nodes
             if best is None or found.solved or home(env, found) > home(env, best):
                 best = found
-            if found.solved or found.exhausted or self.restart_nodes is None or size is None:
+            if found.solved or found.exhausted or (total is not None and spent >= total):
                 break
-            if (total is not None and spent >= total) or (left is not None and time.perf_counter() - t0 >= seconds):
+            if deadline is not None and time.perf_counter() >= deadline:
                 break
             draw, size = draw + 1, 2 * size
         return dataclasses.replace(best, nodes=spent)
