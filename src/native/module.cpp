@@ -253,7 +253,7 @@ nb::tuple pibt_shield_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int3
 
 nb::tuple refine_plan_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> plan, Arr<const int64_t> goals,
                          Arr<const int32_t> dist, int64_t horizon, int64_t rounds, int64_t group, uint64_t seed,
-                         double seconds, int destroy) {
+                         double seconds) {
     Grid g = make_grid(blocked, pad);
     const int64_t n = static_cast<int64_t>(goals.size());
     if (n == 0 || plan.ndim() != 2 || static_cast<int64_t>(plan.shape(1)) != n || plan.shape(0) < 1)
@@ -269,7 +269,7 @@ nb::tuple refine_plan_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int6
     {
         nb::gil_scoped_release release;
         s = refine_plan(g, n, steps, plan.data(), goals.data(), dist.data(), horizon, rounds, group, seed, out,
-                        out_steps, seconds, destroy);
+                        out_steps, seconds);
     }
     auto* data = new std::vector<int64_t>(std::move(out));
     nb::capsule owner(data, [](void* p) noexcept { delete static_cast<std::vector<int64_t>*>(p); });
@@ -348,7 +348,7 @@ NB_MODULE(_native, m) {
           "Collision-free actions from preference orders (PIBT under the model).");
     m.def("refine_plan", &refine_plan_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("plan"), nb::arg("goals"),
           nb::arg("dist"), nb::arg("horizon"), nb::arg("rounds"), nb::arg("group"), nb::arg("seed"),
-          nb::arg("seconds") = -1.0, nb::arg("destroy") = 0, "Lower a solved plan's sum of costs by large neighbourhood search (space-time A* around the others).");
+          nb::arg("seconds") = -1.0, "Lower a solved plan's sum of costs by large neighbourhood search (space-time A* around the others).");
     m.def("lacam_search", &lacam_search_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("start"), nb::arg("goals"),
           nb::arg("dist"), nb::arg("priority"), nb::arg("base"), nb::arg("rng"), nb::arg("max_nodes"),
           nb::arg("steps_per_node"), nb::arg("seconds"), nb::arg("max_depth"), nb::arg("samples") = 1,

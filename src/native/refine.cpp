@@ -225,68 +225,6 @@ public:
         return group;
     }
 
-    // Map-based neighbourhood (Li et al. 2021's "intersection"): a random intersection (a free cell with more
-    // than two free neighbours), the agents whose paths stand on it at any time, then those on the intersections
-    // nearest to it (breadth first over free cells), until `size` are found.
-    std::vector<int64_t> around_intersection(int64_t size, std::mt19937_64& rng) {
-        if (intersections_.empty()) {
-            for (int64_t c = 0; c < g_.volume; ++c)
-                if (!g_.blocked[c] && degree(c) > 2) intersections_.push_back(c);
-            if (intersections_.empty()) return {};
-            reached_.assign(g_.volume, 0);
-        }
-        const int64_t first = intersections_[rng() % intersections_.size()];
-        const int64_t last = *std::max_element(arrival_.begin(), arrival_.end());
-        std::vector<int64_t> group, queue{first}, touched{first};
-        reached_[first] = 1;
-        for (size_t q = 0; q < queue.size() && static_cast<int64_t>(group.size()) < size; ++q) {
-            const int64_t cell = queue[q];
-            if (cell == first || degree(cell) > 2)
-                for (int64_t t = 0; t <= last && static_cast<int64_t>(group.size()) < size; ++t) {
-                    const int64_t j = occupant(t, cell);
-                    if (j >= 0 && std::find(group.begin(), group.end(), j) == group.end()) group.push_back(j);
-                }
-            for (int64_t off : offsets_) {
-                const int64_t next = cell + off;
-                if (off == 0 || g_.blocked[next] || reached_[next]) continue;
-                reached_[next] = 1;
-                touched.push_back(next);
-                queue.push_back(next);
-            }
-        }
-        for (int64_t c : touched) reached_[c] = 0;
-        return group;
-    }
-
-    // Agent-based neighbourhood as MAPF-LNS builds it: the most delayed agent not drawn lately (a tabu list that
-    // empties when nobody else is delayed), and the agents in the way of its random walks: from a point of its
-    // path, moves (or waits) drawn at random among those that could still bring it home before its arrival; up to
-    // ten walks, each from a random point of a random member's path.
-    std::vector<int64_t> random_walks(int64_t size, std::mt19937_64& rng) {
-        int64_t a = -1, most = 0;
-        for (int64_t i = 0; i < n_; ++i) {
-            const int64_t delay = arrival_[i] - shortest_[i];
-            if (!tabu_.count(i) && delay > most) {
-                a = i;
-                most = delay;
-            }
-        }
-        if (a < 0) {
-            tabu_.clear();
-            return {};
-        }
-        tabu_.insert(a);
-        if (static_cast<int64_t>(tabu_.size()) >= n_) tabu_.clear();
-        std::vector<int64_t> group{a};
-        walk(a, 0, size, group, rng);
-        for (int count = 0; count < 10 && static_cast<int64_t>(group.size()) < size; ++count) {
-            const int64_t w = group[rng() % group.size()];
-            walk(w, static_cast<int64_t>(rng() % paths_[w].size()), size, group, rng);
-        }
-        if (group.size() < 2) return {};
-        return group;
-    }
-
     void write(std::vector<int64_t>& out, int64_t& out_steps) const {
         out_steps = *std::max_element(arrival_.begin(), arrival_.end());
         out.assign(static_cast<size_t>((out_steps + 1) * n_), 0);
@@ -307,42 +245,6 @@ private:
     }
 
     int64_t position(int64_t j, int64_t t) const { return paths_[j][std::min(t, arrival_[j])]; }
-
-    int degree(int64_t cell) const {
-        int d = 0;
-        for (int64_t off : offsets_) d += off != 0 && !g_.blocked[cell + off];
-        return d;
-    }
-
-    // One random walk of agent a from its path's time t0 (see random_walks): the agents standing where it steps,
-    // or coming the other way, join `group`.
-    void walk(int64_t a, int64_t t0, int64_t size, std::vector<int64_t>& group, std::mt19937_64& rng) {
-        const int32_t* dist = dist_all_ + a * g_.volume;
-        const int64_t upper = arrival_[a];
-        int64_t loc = paths_[a][t0];
-        auto join = [&](int64_t j) {
-            if (j >= 0 && j != a && std::find(group.begin(), group.end(), j) == group.end()) group.push_back(j);
-        };
-        std::vector<int64_t> moves;
-        for (int64_t t = t0; t < upper && static_cast<int64_t>(group.size()) < size; ++t) {
-            moves.assign(offsets_.begin(), offsets_.end());
-            bool moved = false;
-            while (!moves.empty()) {
-                const size_t k = rng() % moves.size();
-                const int64_t next = loc + moves[k];
-                if (!g_.blocked[next] && dist[next] >= 0 && t + 1 + dist[next] < upper) {
-                    join(occupant(t + 1, next));
-                    const int64_t back = occupant(t, next);  // coming the other way
-                    if (back >= 0 && next != loc && position(back, t + 1) == loc) join(back);
-                    loc = next;
-                    moved = true;
-                    break;
-                }
-                moves.erase(moves.begin() + static_cast<std::ptrdiff_t>(k));
-            }
-            if (!moved) break;
-        }
-    }
 
     // May an agent on `from` at time t enter `to` at t + 1 (nobody there at t + 1)? Yes when `to` is free at t,
     // or when the chain of agents moving on from `to` ends on a cell free at t without coming back to `from`
@@ -463,16 +365,13 @@ private:
     OpenList open_;
     StampSet seen_;       // ... when the bits do not
     StateBits seen_bits_;  // generated (t, cell) of the running search
-    std::vector<int64_t> intersections_;  // free cells with more than two free neighbours (found on first use)
-    std::vector<uint8_t> reached_;        // around_intersection's scratch, all zero between calls
-    std::set<int64_t> tabu_;              // random_walks' agents drawn lately
 };
 
 }  // namespace
 
 RefineStats refine_plan(const Grid& g, int64_t n, int64_t steps, const int64_t* plan, const int64_t* goals,
                         const int32_t* dist, int64_t horizon, int64_t rounds, int64_t group, uint64_t seed, std::vector<int64_t>& out,
-                        int64_t& out_steps, double seconds, int destroy) {
+                        int64_t& out_steps, double seconds) {
     using Clock = std::chrono::steady_clock;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(seconds >= 0.0 ? seconds : 0.0));
@@ -485,41 +384,18 @@ RefineStats refine_plan(const Grid& g, int64_t n, int64_t steps, const int64_t* 
     const int64_t size = std::min(group, n);
     std::vector<int64_t> all(n);
     for (int64_t i = 0; i < n; ++i) all[i] = i;
-    // destroy 0: random groups and around_delayed in turn; 1: adaptive (ALNS, Li et al. 2021: each heuristic drawn
-    // with probability proportional to its weight, which moves towards the cost saved per replanned agent when it
-    // improves, reaction 0.01, and decays by 1% when it does not) over random walks, intersections and random
-    // groups; 2: the same over all four.
-    const int arms = destroy == 2 ? 4 : 3;
-    std::vector<double> weight(arms, 1.0);
     for (int64_t k = 0; k < rounds && size > 0; ++k) {
         if (seconds >= 0.0 && Clock::now() >= deadline) break;
         std::vector<int64_t> chosen;
-        int arm = -1;
-        if (destroy == 0) {
-            if (k % 2 == 1) chosen = r.around_delayed(size, rng);
-        } else {
-            std::discrete_distribution<int> pick(weight.begin(), weight.end());
-            arm = pick(rng);
-            if (arm == 0) chosen = r.random_walks(size, rng);
-            else if (arm == 1) chosen = r.around_intersection(size, rng);
-            else if (arm == 3) chosen = r.around_delayed(size, rng);
-        }
+        if (k % 2 == 1) chosen = r.around_delayed(size, rng);
         if (chosen.empty()) {  // a random group (every other round, or when nobody is delayed)
             for (int64_t m = 0; m < size; ++m) std::swap(all[m], all[m + rng() % (n - m)]);
             chosen.assign(all.begin(), all.begin() + size);
         }
         bool failed = false;
         ++s.rounds;
-        const int64_t before = r.cost();
         if (r.round(chosen, rng, failed)) ++s.improved;
         if (failed) ++s.failed;
-        if (arm >= 0) {
-            const int64_t saved = before - r.cost();
-            weight[arm] = saved > 0 ? 0.01 * static_cast<double>(saved) / static_cast<double>(chosen.size()) +
-                                          0.99 * weight[arm]
-                                    : 0.99 * weight[arm];
-            if (weight[arm] < 1e-6) weight[arm] = 1e-6;
-        }
     }
     s.cost_after = r.cost();
     r.write(out, out_steps);

@@ -39,6 +39,6 @@ struct RefineStats {
 // ((out_steps + 1) x n) and returns what happened.
 RefineStats refine_plan(const Grid& g, int64_t n, int64_t steps, const int64_t* plan, const int64_t* goals,
                         const int32_t* dist, int64_t horizon, int64_t rounds, int64_t group, uint64_t seed, std::vector<int64_t>& out,
-                        int64_t& out_steps, double seconds = -1.0, int destroy = 0);
+                        int64_t& out_steps, double seconds = -1.0);
 
 }  // namespace primalctl
