@@ -1,5 +1,6 @@
-"""eval --policy pibt's planning on a MovingAI instance, stage by stage: distance maps, LaCAM's native search, the
-refinement (``primalctl bench plan``'s ``plan_stages``, which that command runs on the worlds eval generates).
+"""eval --policy pibt's planning on a MovingAI instance, stage by stage: distance maps, guide paths, LaCAM's native
+search, the refinement (``primalctl bench plan``'s ``plan_stages``, which that command runs on the worlds eval
+generates).
 
     python benchmarks/map_stages.py MAP SCEN AGENTS [AGENTS ...] [--rounds 1000] [--max-steps 2048]
 
@@ -26,7 +27,8 @@ def main() -> None:
     for n in a.agents:
         world = build_cells(WorldRequest(map=a.map, scen=a.scen, agents=n, max_steps=a.max_steps))[0][0].worlds[0]
         r = plan_stages(world, a.max_steps, a.rounds)
-        print(f"{a.map.stem} {n:5d} agents: maps {r['reset_s']:.2f} s, search {r['search_s']:.2f} s ({r['nodes']} "
+        print(f"{a.map.stem} {n:5d} agents: maps {r['reset_s']:.2f} s, guide {r['guide_s']:.2f} s, "
+              f"search {r['search_s']:.2f} s ({r['nodes']} "
               f"configurations, {r['steps']} steps, solved {r['solved']}), refinement {r['refine_s']:.2f} s "
               f"(sum of costs {r['soc_before']} -> {r['soc_after']})")
 

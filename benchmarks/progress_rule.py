@@ -67,7 +67,7 @@ def main() -> None:
         parser.error("no worlds: give --cell SIDE,DENSITY,AGENTS (it may repeat)")
     sample = False if args.greedy else None
     policy = Inference(policy=args.policy, checkpoint=args.checkpoint, sample=sample, shield="lacam",
-                       lacam_nodes=args.lacam_nodes, lacam_refine=0,
+                       lacam_nodes=args.lacam_nodes, lacam_refine=0, guide_margin=-1,
                        heuristic=True if args.policy == "model" else None).resolved()()
     ranker = policy.ranker.ranker if isinstance(policy.ranker, DistanceGuided) else policy.ranker
     trained = policy.observation.env_kwargs() if policy.observation is not None else {}

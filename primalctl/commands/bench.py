@@ -167,11 +167,13 @@ def bench_plan(
         print_json(result)
         return
     table = compact_table("bench plan: eval --policy pibt, medians per episode",
-                          ["agents", "world", "step\nlimit", "solved", "maps\ns", "search\ns", "nodes",
+                          ["agents", "world", "step\nlimit", "solved", "maps\ns", "guide\ns", "search\ns", "nodes",
                            "refine\ns", "refined\nSoC"], left=2)
     for r in result["cases"]:
         table.add_row(f"{r['agents']:,}", r["world"], str(r["max_steps"]), f"{r['solved']}/{r['episodes']}",
-                      f"{r['reset_s']:.2f}", f"{r['search_s']:.2f}", f"{r['nodes']:,.0f}", f"{r['refine_s']:.2f}",
+                      f"{r['reset_s']:.2f}", f"{r['guide_s']:.2f}", f"{r['search_s']:.2f}", f"{r['nodes']:,.0f}",
+                      f"{r['refine_s']:.2f}",
                       f"{r['refined_soc']:.3f}")
     console.print(table)
-    console.print(f"maps: reset and distance maps; refine: {rounds} rounds of LNS; refined SoC: after over before")
+    console.print(f"maps: reset and distance maps; guide: the guide paths; refine: {rounds} rounds of LNS; refined "
+                  "SoC: after over before")

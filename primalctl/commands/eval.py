@@ -115,6 +115,12 @@ def eval_cmd(
                                                     "--lacam-refine's rounds done or not (an anytime budget: the "
                                                     "plan then depends on the machine's speed). \\[default: no "
                                                     "clock]", INFERENCE)] = None,
+    guide_margin: Annotated[int | None, _opt("With a shield: each episode first lays a guide path per agent by space "
+                                             "utilisation optimisation (Han and Yu 2022, as LaCAM3 steers PIBT): at "
+                                             "most this many steps longer than its shortest path, meeting the "
+                                             "others' paths as rarely as it can; on a cell of its path an agent "
+                                             "prefers the path's next move (-1: no guide paths). \\[default: 5]",
+                                             INFERENCE)] = None,
     progress_rule: Annotated[str | None, _opt("With --shield lacam: a rule the search applies to every configuration "
                                               "it generates (primalctl/planning/rules/): 'deadlock', LaGAT's "
                                               "deadlock detection. \\[default: none]", INFERENCE)] = None,
@@ -189,6 +195,7 @@ def eval_cmd(
     flags = {"policy": policy, "checkpoint": checkpoint, "pred_step": pred_step, "heuristic": heuristic, "view": view,
              "shield": shield, "lacam_nodes": lacam_nodes, "time_limit": time_limit, "lacam_refine": lacam_refine,
              "lacam_samples": lacam_samples, "refine_time_limit": refine_time_limit, "lacam_restart": lacam_restart,
+             "guide_margin": guide_margin,
              "progress_rule": progress_rule, "sample": sample, "temperature": temperature, "device": device,
              "bf16": bf16}
     given.update({k: v for k, v in flags.items() if v is not None})  # the command line over the file

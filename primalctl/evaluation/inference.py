@@ -23,6 +23,7 @@ DEFAULT_SHIELD = "lacam"  # for the model and PIBT (docs/results.md: why)
 LACAM_REFINE = 1000  # rounds of large neighbourhood search on a plan LaCAM found (docs/results.md: why)
 MAX_REFINE = 1_000_000
 MAX_SAMPLES = 64  # --lacam-samples: PIBT runs per successor at most
+GUIDE_MARGIN = 5  # --guide-margin: steps a guide path may exceed the agent's distance (docs/evaluation.md: why)
 
 
 @dataclass(frozen=True)
@@ -41,7 +42,8 @@ class Inference:
     refinement stops, its rounds done or not (None: its rounds alone); ``lacam_restart``: configurations of the
     search's first try before it restarts with other priorities and twice as many (0: no restarts);
     ``progress_rule``: a rule of ``planning.rules`` the search applies to every configuration it generates (None:
-    none)."""
+    none); ``guide_margin``: under a shield, the guide paths' margin (``planning.shield.lay_guide``: on a cell of
+    its guide path an agent prefers the path's next move; -1: no guide paths)."""
 
     policy: str = "model"
     dim: int = 2
@@ -61,6 +63,7 @@ class Inference:
     refine_time_limit: float | None = None
     lacam_restart: int | None = None
     progress_rule: str | None = None
+    guide_margin: int | None = None
 
     @property
     def budget(self) -> SearchBudget:
@@ -90,8 +93,9 @@ class Inference:
         samples = (1 if self.lacam_samples is None else self.lacam_samples) if shield == "lacam" else 1
         restart = LACAM_RESTART_NODES if self.lacam_restart is None else self.lacam_restart
         restart = restart if shield == "lacam" else 0
+        guide = (GUIDE_MARGIN if self.guide_margin is None else self.guide_margin) if shield != "none" else -1
         return replace(self, shield=shield, sample=sample, heuristic=heuristic, lacam_refine=refine,
-                       lacam_samples=samples, lacam_restart=restart,
+                       lacam_samples=samples, lacam_restart=restart, guide_margin=guide,
                        checkpoint=None if self.checkpoint is None else str(self.checkpoint))
 
     def _problem(self) -> str | None:
@@ -122,7 +126,15 @@ class Inference:
         if self.policy == "pibt" and self.shield == "none":
             return ("--policy pibt is shortest-path preferences under the shield; without one it is --policy "
                      "shortest-path")
-        return self._budget_problem(self._shield())
+        return self._guide_problem() or self._budget_problem(self._shield())
+
+    def _guide_problem(self) -> str | None:
+        if self.guide_margin is not None and self._shield() == "none":
+            return "--guide-margin sets the guide paths of a shield's preferences; there is no shield here"
+        if self.guide_margin is not None and self.guide_margin < -1:
+            return (f"--guide-margin {self.guide_margin} must be -1 (no guide paths) or a number of steps (default "
+                    f"{GUIDE_MARGIN})")
+        return None
 
     def _budget_problem(self, shield: str) -> str | None:
         what = {"--lacam-nodes": "sets the budget", "--time-limit": "sets the budget",
@@ -179,6 +191,8 @@ class Inference:
             del options["lacam_samples"]
         if options["refine_time_limit"] is None:
             del options["refine_time_limit"]
+        if options["guide_margin"] in (None, -1):  # no guide paths, as before the option: older journals resume
+            del options["guide_margin"]
         if options["lacam_restart"] in (None, 0):  # one search, as before the option: older journals resume
             del options["lacam_restart"]
         if self.policy == "model":

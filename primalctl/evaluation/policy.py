@@ -129,8 +129,22 @@ def build_policy(inference: Inference) -> BatchPolicy:
     if inference.policy == "model":
         return model_policy(inference)
     if inference.policy == "pibt":  # shortest-path preferences under the shield (LaCAM with them: 'lacam')
-        return shielded(DistanceRanker(), inference, "PIBT (shortest-path preferences)")
+        return named(shielded(DistanceRanker(guide_margin=guide_of(inference)), inference,
+                              "PIBT (shortest-path preferences)"), inference)
     return ShortestPathBaseline()
+
+
+def guide_of(inference: Inference) -> int | None:
+    """A resolved inference's guide paths' margin, None for none."""
+    return None if inference.guide_margin is None or inference.guide_margin < 0 else inference.guide_margin
+
+
+def named(stage: Any, inference: Inference) -> Any:
+    """A shielded stage whose name ends with its guide paths' margin, where it has guide paths."""
+    margin = guide_of(inference)
+    if margin is not None:
+        stage.name = f"{stage.name}, guide paths +{margin}"
+    return stage
 
 
 def expert_replay_policy(paths: dict[str, np.ndarray]) -> BatchPolicy:
@@ -188,4 +202,4 @@ def model_policy(inference: Inference) -> BatchPolicy:
                                    heuristic=inference.heuristic, view=inference.view, acting=acting)
     if inference.shield == "none":
         return model
-    return shielded(DistanceGuided(model), inference, model.name)
+    return named(shielded(DistanceGuided(model, guide_of(inference)), inference, model.name), inference)

@@ -297,7 +297,7 @@ def native_lacam(env: MAPFEnv, ranker: DistanceRanker, shield: PibtShield, budge
         env.grid.blocked, env.grid.pad, start, np.ascontiguousarray(env.goal_cells, dtype=np.int64),
         env.goal_distances(), np.ascontiguousarray(shield.priority, dtype=np.float64),
         np.ascontiguousarray(shield.base, dtype=np.float64), words, -1 if budget.nodes is None else budget.nodes,
-        STEPS_PER_NODE, -1.0 if budget.seconds is None else budget.seconds, max_depth, samples)
+        STEPS_PER_NODE, -1.0 if budget.seconds is None else budget.seconds, max_depth, samples, *ranker.guide_for(env))
     pcg["state"] = int(words[0]) << 64 | int(words[1])
     bits.state = state
     env.place(start)

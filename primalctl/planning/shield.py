@@ -137,17 +137,37 @@ def distance_preferences(env: MAPFEnv, rng: np.random.Generator) -> np.ndarray:
 
 
 class DistanceRanker(RankingPolicy):
-    """Moves ranked by the distance to the own goal, ties at random (seeded per episode): PIBT's own order."""
+    """Moves ranked by the distance to the own goal, ties at random (seeded per episode): PIBT's own order.
+
+    With ``guide_margin`` M (not None), each episode first lays guide paths by space utilisation optimisation
+    (Han and Yu, ICRA 2022; LaCAM3's guidance of PIBT, Okumura 2024; ``src/native/guide.hpp``): every agent's path
+    at most M steps longer than its distance, meeting the others' paths as rarely as it can. On a cell of its
+    path an agent then prefers the path's next move, the other moves after it in the distance order (the ties
+    are drawn all the same, so the random stream is the unguided one's)."""
 
     name = "shortest-path preferences"
     observes = False  # needs no observation, only where the agents stand (a search skips observing for it)
 
-    def __init__(self, seed: int = 0) -> None:
+    def __init__(self, seed: int = 0, guide_margin: int | None = None) -> None:
+        if guide_margin is not None and guide_margin < 0:
+            raise ValueError(f"the guide paths' margin must be >= 0 (got {guide_margin})")
         self.seed = seed
+        self.guide_margin = guide_margin
         self._rng = np.random.default_rng(seed)
+        self.guide = NO_GUIDE
+        self._pending = False
 
     def reset(self, env: MAPFEnv) -> None:
         self._rng = np.random.default_rng(episode_seed(self.seed + 1, env))
+        self._pending = self.guide_margin is not None
+
+    def guide_for(self, env: MAPFEnv) -> tuple[np.ndarray, np.ndarray]:
+        """The episode's guide paths (``lay_guide``), laid from where the agents stand at the first call after
+        ``reset``, so that laying them counts in the first step's time (``NO_GUIDE`` without a margin)."""
+        if self._pending:
+            self.guide = lay_guide(env, self.guide_margin, episode_seed(self.seed + 2, env))
+            self._pending = False
+        return self.guide
 
     @property
     def generator(self) -> np.random.Generator:
@@ -155,7 +175,41 @@ class DistanceRanker(RankingPolicy):
         return self._rng
 
     def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        return distance_preferences(env, self._rng)
+        return guided(env, distance_preferences(env, self._rng), *self.guide_for(env))
+
+
+NO_GUIDE = np.zeros(0, np.int64), np.zeros(0, np.int8)
+GUIDE_PASSES = 2  # passes of space utilisation optimisation over the team (LaCAM3's least; docs/results.md: why)
+
+
+def lay_guide(env: MAPFEnv, margin: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """Guide paths from where ``env``'s agents stand by space utilisation optimisation (``src/native/guide.hpp``),
+    each at most ``margin`` steps longer than the agent's distance, ``GUIDE_PASSES`` passes over the team (one
+    where the first leaves no collision), the planning order drawn from ``seed``: the keys
+    (agent * volume + cell, ascending) of every path's cells but its goal, and the move each path makes there."""
+    key = (margin, seed, env.occ.cells.tobytes(), np.asarray(env.goal_cells).tobytes())
+    if _GUIDES.get(env, (None,))[0] != key:  # a search's restarts reset the ranker: lay the paths once
+        keys, actions, _, _ = _native.guide_paths(env.grid.blocked, env.grid.pad, env.occ.cells.copy(),
+                                                  np.ascontiguousarray(env.goal_cells, dtype=np.int64),
+                                                  env.goal_distances(), margin, seed, -1.0, GUIDE_PASSES)
+        _GUIDES[env] = key, (np.asarray(keys), np.asarray(actions))
+    return _GUIDES[env][1]
+
+
+_GUIDES: WeakKeyDictionary = WeakKeyDictionary()  # env -> (what decided its last guide paths, those paths)
+
+
+def guided(env: MAPFEnv, preferences: np.ndarray, keys: np.ndarray, actions: np.ndarray) -> np.ndarray:
+    """``preferences`` with each agent's guide move (``keys``: agent * volume + cell, ascending; ``actions``: the
+    move from there) first where the agent stands on its guide path, the other moves in their order."""
+    if len(keys) == 0:
+        return preferences
+    n = preferences.shape[0]
+    query = np.arange(n, dtype=np.int64) * env.grid.volume + env.occ.cells
+    at = np.minimum(np.searchsorted(keys, query), len(keys) - 1)
+    hit = keys[at] == query
+    first = (preferences == actions[at].astype(preferences.dtype)[:, None]) & hit[:, None]
+    return np.take_along_axis(preferences, np.argsort(~first, axis=1, kind="stable"), axis=1)
 
 
 def distance_first(env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "guide.hpp"
 #include "shield.hpp"
 
 namespace primalctl {
@@ -18,7 +19,8 @@ namespace {
 // action, as numpy fills an (n, actions) array; equal keys (walls) keep their action order.
 class DistanceRanker {
 public:
-    DistanceRanker(const Grid& g, int64_t n, const int32_t* dist, Pcg64& rng) : g_(g), n_(n), dist_(dist), rng_(rng) {}
+    DistanceRanker(const Grid& g, int64_t n, const int32_t* dist, Pcg64& rng, const LacamProblem& p)
+        : g_(g), n_(n), dist_(dist), rng_(rng), p_(p) {}
 
     void rank(const int64_t* cells, int8_t* prefs) {
         const int64_t m = g_.n_actions();
@@ -36,6 +38,14 @@ public:
             }
             for (int64_t a = 1; a < m; ++a)  // insertion sort: stable
                 for (int64_t b = a; b > 0 && key[idx[b - 1]] > key[idx[b]]; --b) std::swap(idx[b - 1], idx[b]);
+            if (p_.guide_size > 0) {  // the guide path's move first, the others in their order
+                const int ga = guide_action(p_.guide_keys, p_.guide_actions, p_.guide_size, i * g_.volume + cells[i]);
+                for (int64_t b = 0; ga >= 0 && b < m; ++b)
+                    if (idx[b] == ga) {
+                        std::rotate(idx, idx + b, idx + b + 1);
+                        break;
+                    }
+            }
             std::copy(idx, idx + m, prefs + i * m);
         }
     }
@@ -46,6 +56,7 @@ private:
     int64_t n_;
     const int32_t* dist_;
     Pcg64& rng_;
+    const LacamProblem& p_;
 };
 
 struct Node {
@@ -80,7 +91,7 @@ struct Before {
 class Search {
 public:
     Search(const LacamProblem& p, Pcg64& rng)
-        : p_(p), g_(*p.grid), n_(p.n), m_(g_.n_actions()), ranker_(g_, p.n, p.dist, rng),
+        : p_(p), g_(*p.grid), n_(p.n), m_(g_.n_actions()), ranker_(g_, p.n, p.dist, rng, p),
           swap_{p.dist, p.goals}, occ_(static_cast<size_t>(g_.volume), 0), reserved_(occ_.size(), 0),
           fixed_(static_cast<size_t>(n_), -1), prefs_(static_cast<size_t>(n_ * m_)), actions_(fixed_.size()),
           placed_(p.start, p.start + n_), drawn_(p.samples > 1 ? static_cast<size_t>(n_ * m_) : 0) {

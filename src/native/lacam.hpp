@@ -33,6 +33,9 @@ struct LacamProblem {
     double seconds = -1.0;              // wall time (< 0: no clock)
     int64_t max_depth = 0;              // steps a plan may take
     int64_t samples = 1;                // PIBT runs per successor, the best kept (Monte-Carlo configuration generation)
+    const int64_t* guide_keys = nullptr;   // guide paths (guide.hpp): on a cell of its path an agent prefers
+    const int8_t* guide_actions = nullptr; // the path's next move before the others (its ties drawn all the same)
+    int64_t guide_size = 0;
 };
 
 struct LacamResult {

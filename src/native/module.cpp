@@ -11,6 +11,7 @@
 
 #include "collision.hpp"
 #include "graph.hpp"
+#include "guide.hpp"
 #include "lacam.hpp"
 #include "observe.hpp"
 #include "refine.hpp"
@@ -283,7 +284,8 @@ nb::tuple refine_plan_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int6
 nb::tuple lacam_search_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> start, Arr<const int64_t> goals,
                           Arr<const int32_t> dist, Arr<const double> priority, Arr<const double> base,
                           Arr<uint64_t> rng, int64_t max_nodes, int64_t steps_per_node, double seconds,
-                          int64_t max_depth, int64_t samples) {
+                          int64_t max_depth, int64_t samples, Arr<const int64_t> guide_keys,
+                          Arr<const int8_t> guide_actions) {
     Grid g = make_grid(blocked, pad);
     const int64_t n = static_cast<int64_t>(start.size());
     require_size(goals, n, "goals");
@@ -308,6 +310,10 @@ nb::tuple lacam_search_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int
     p.seconds = seconds;
     p.max_depth = max_depth;
     p.samples = samples;
+    require_size(guide_actions, static_cast<int64_t>(guide_keys.size()), "guide actions");
+    p.guide_keys = guide_keys.data();
+    p.guide_actions = guide_actions.data();
+    p.guide_size = static_cast<int64_t>(guide_keys.size());
     Pcg64 gen;
     gen.state = Pcg64::join(rng.data()[0], rng.data()[1]);
     gen.inc = Pcg64::join(rng.data()[2], rng.data()[3]);
@@ -323,6 +329,31 @@ nb::tuple lacam_search_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int
     size_t shape[2] = {static_cast<size_t>(r.steps + 1), static_cast<size_t>(n)};
     nb::ndarray<nb::numpy, int64_t, nb::ndim<2>> arr(data->data(), 2, shape, owner);
     return nb::make_tuple(arr, r.solved, r.nodes, r.exhausted);
+}
+
+// Guide paths by space utilisation optimisation (guide.hpp): (keys, actions, passes, collisions).
+nb::tuple guide_paths_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> starts, Arr<const int64_t> goals,
+                         Arr<const int32_t> dist, int64_t margin, uint64_t seed, double seconds,
+                         int64_t max_passes) {
+    Grid g = make_grid(blocked, pad);
+    const int64_t n = static_cast<int64_t>(starts.size());
+    require_size(goals, n, "goals");
+    require_size(dist, n * g.volume, "distance maps");
+    require_cells(g, starts.data(), n, "starts");
+    require_cells(g, goals.data(), n, "goals");
+    GuidePaths r;
+    {
+        nb::gil_scoped_release release;
+        r = guide_paths(g, n, starts.data(), goals.data(), dist.data(), margin, seed, seconds, max_passes);
+    }
+    auto* keys = new std::vector<int64_t>(std::move(r.keys));
+    nb::capsule kown(keys, [](void* q) noexcept { delete static_cast<std::vector<int64_t>*>(q); });
+    auto* acts = new std::vector<int8_t>(std::move(r.actions));
+    nb::capsule aown(acts, [](void* q) noexcept { delete static_cast<std::vector<int8_t>*>(q); });
+    size_t shape[1] = {keys->size()};
+    nb::ndarray<nb::numpy, int64_t, nb::ndim<1>> k(keys->data(), 1, shape, kown);
+    nb::ndarray<nb::numpy, int8_t, nb::ndim<1>> a(acts->data(), 1, shape, aown);
+    return nb::make_tuple(k, a, r.passes, r.collisions);
 }
 
 }  // namespace
@@ -352,7 +383,12 @@ NB_MODULE(_native, m) {
     m.def("lacam_search", &lacam_search_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("start"), nb::arg("goals"),
           nb::arg("dist"), nb::arg("priority"), nb::arg("base"), nb::arg("rng"), nb::arg("max_nodes"),
           nb::arg("steps_per_node"), nb::arg("seconds"), nb::arg("max_depth"), nb::arg("samples") = 1,
+          nb::arg("guide_keys"), nb::arg("guide_actions"),
           "LaCAM over the PIBT shield with shortest-path preferences, ties drawn from a PCG64 state.");
+    m.def("guide_paths", &guide_paths_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("starts"), nb::arg("goals"),
+          nb::arg("dist"), nb::arg("margin"), nb::arg("seed"), nb::arg("seconds") = -1.0,
+          nb::arg("max_passes") = -1,
+          "Guide paths by space utilisation optimisation: sorted agent * volume + cell keys and each one's action.");
     m.def("heuristic_views", &heuristic_views_py, "Fill the heuristic channels (moves on a shortest path to the goal).");
 #ifdef PRIMALCTL_WITH_EXPERT
     bind_expert(m);

@@ -203,8 +203,9 @@ def test_sampled_policy_says_so_in_its_name(tmp_path):
         assert res.exit_code == 0, res.output
         names[len(extra)] = json.loads((out / "results.json").read_text())[0]["policy"]
     model = "PRIMAL + heuristic channels (primal-2d-pred0-heuristic.pt"
-    assert names == {1: f"{model}), LaCAM + LNS 1000", 0: f"{model}, sampled), LaCAM + LNS 1000",
-                     2: f"{model}, sampled at temperature 0.5), LaCAM + LNS 1000"}
+    lacam = "LaCAM + LNS 1000, guide paths +5"
+    assert names == {1: f"{model}), {lacam}", 0: f"{model}, sampled), {lacam}",
+                     2: f"{model}, sampled at temperature 0.5), {lacam}"}
 
 
 def test_heuristic_flag_names_its_shipped_file_and_refuses_checkpoints_without_the_channels(tmp_path):
@@ -376,7 +377,8 @@ def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, mon
     ok(res)
     assert fake.calls == [(ckpt, 2, 2, "cpu", True, True, False, 0.5)]
     assert fake.channels == 4 + 2
-    assert json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"] == "fake-model, LaCAM + LNS 1000"
+    policy = json.loads((tmp_path / "m" / "results.json").read_text())[0]["policy"]
+    assert policy == "fake-model, LaCAM + LNS 1000, guide paths +5"
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--dim", "3",
                            "--out", str(tmp_path / "m3")]))
     assert fake.calls[-1] == (None, 3, 0, "auto", True, False, False, 1.0)  # sampled under the shield by default
@@ -423,7 +425,8 @@ def test_the_shield_works_with_workers_paths_animations_the_baseline_maps_and_da
                            "--episodes", "2", "--workers", workers, "--baseline", "odrm", "--animate", "1",
                            "--save-paths", str(paths), "--out", str(out)]))
     cell = json.loads((out / "results.json").read_text())[0]
-    assert cell["policy"].endswith("LaCAM + LNS 1000" if shield == "lacam" else "PIBT shield"), cell["policy"]
+    stage = "LaCAM + LNS 1000" if shield == "lacam" else "PIBT shield"
+    assert cell["policy"].endswith(f"{stage}, guide paths +5"), cell["policy"]
     assert cell["collisions_per_agent_step"] == 0 and cell["baseline_success_rate"] is not None
     assert (out / "animation.gif").exists() and count_episodes(paths) == 2
     episode = read_episode(paths, 1)

@@ -25,8 +25,8 @@ def run_eval(out, *extra):
 
 def test_a_time_limit_not_reached_gives_the_same_plans_and_shows_in_the_name(tmp_path):
     plain, timed = run_eval(tmp_path / "plain"), run_eval(tmp_path / "timed", "--time-limit", 5)
-    assert plain["policy"] == "PIBT (shortest-path preferences), LaCAM + LNS 1000"
-    assert timed["policy"] == "PIBT (shortest-path preferences), LaCAM 5 s + LNS 1000"
+    assert plain["policy"] == "PIBT (shortest-path preferences), LaCAM + LNS 1000, guide paths +5"
+    assert timed["policy"] == "PIBT (shortest-path preferences), LaCAM 5 s + LNS 1000, guide paths +5"
     assert plain["success_rate"] == timed["success_rate"] == 1.0
     paths = [tmp_path / name / "paths.h5" for name in ("plain", "timed")]
     assert count_episodes(paths[0]) == count_episodes(paths[1]) == 3

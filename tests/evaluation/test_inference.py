@@ -46,6 +46,9 @@ def test_the_defaults_are_filled_in_once():
     ({"shield": "none", "temperature": 2.0}, "drop --greedy"),
     ({"pred_step": -1}, "--pred-step -1 must be 0"),
     ({"shield": "wall"}, "--shield 'wall' is not one of"),
+    ({"policy": "shortest-path", "guide_margin": 5}, "there is no shield here"),
+    ({"shield": "none", "guide_margin": 5}, "there is no shield here"),
+    ({"policy": "pibt", "guide_margin": -2}, "--guide-margin -2 must be -1"),
 ])
 def test_a_contradiction_is_one_line(options, message):
     with pytest.raises(EvaluationError, match=message.replace("(", r"\(").replace(")", r"\)")) as err:
@@ -57,6 +60,10 @@ def test_a_resolved_inference_is_a_picklable_factory_with_its_fingerprint():
     pibt = Inference(policy="pibt", lacam_nodes=300).resolved()
     assert pickle.loads(pickle.dumps(pibt)) == pibt
     assert pibt().name.startswith("PIBT (shortest-path preferences), LaCAM")
+    assert pibt().name.endswith("guide paths +5")
+    plain = Inference(policy="pibt", guide_margin=-1).resolved()
+    assert "guide" not in plain().name and "guide_margin" not in plain.fingerprint()["inference"]
+    assert Inference(policy="pibt").resolved().fingerprint()["inference"]["guide_margin"] == 5
     shipped = Inference().resolved().fingerprint()["inference"]
     assert len(shipped["checkpoint"]) == 64  # the shipped model's content hash, not its path
     assert pibt.fingerprint() != Inference(policy="pibt").resolved().fingerprint()
@@ -70,7 +77,7 @@ def test_a_progress_rule_is_one_module_and_one_value():
     assert "deadlock" in rule_names()
     ruled = Inference(policy="pibt", progress_rule="deadlock").resolved()
     policy = ruled()
-    assert policy.name == "PIBT (shortest-path preferences), LaCAM (deadlock) + LNS 1000"
+    assert policy.name == "PIBT (shortest-path preferences), LaCAM (deadlock) + LNS 1000, guide paths +5"
     assert [type(r).__name__ for r in policy.rules] == ["Deadlock"]
     assert ruled.fingerprint() != Inference(policy="pibt").resolved().fingerprint()
     with pytest.raises(EvaluationError, match="--progress-rule 'dead' is not one of deadlock"):

@@ -31,21 +31,25 @@ CASES = {
     "2d-pibt-shield": CELL_2D + ["--shield", "pibt"],
     "2d-unshielded": CELL_2D + ["--shield", "none"],
     "2d-pibt-alone": CELL_2D + ["--policy", "pibt"],
-    "2d-primalc": CELL_2D + ["--pred-step", "2", "--no-heuristic"],
+    "2d-pibt-unguided": CELL_2D + ["--policy", "pibt", "--guide-margin", "-1"],
+    # without guide paths, where the network's ranks decide more of the moves (with them, in worlds this small, the
+    # guide's moves come first and the plans meet the default's)
+    "2d-primalc": CELL_2D + ["--pred-step", "2", "--no-heuristic", "--guide-margin", "-1"],
     "3d-default": CELL_3D,
-    "3d-primalc-pibt-shield": CELL_3D + ["--pred-step", "2", "--shield", "pibt"],
+    "3d-primalc-pibt-shield": CELL_3D + ["--pred-step", "2", "--shield", "pibt", "--guide-margin", "-1"],
     "3d-unshielded": CELL_3D + ["--shield", "none"],
 }
 
 # name: ((success, steps, sum of costs) per episode, sha256[:16] of the trajectories)
 RECORDED: dict[str, tuple[list[tuple[bool, int, int]], str]] = {
-    "2d-default": ([(True, 11, 71), (True, 12, 79)], "5996a5fe38eb5053"),
-    "2d-first-plan": ([(True, 11, 77), (True, 12, 96)], "d8a56b85125d2bf8"),
-    "2d-pibt-shield": ([(True, 11, 77), (True, 12, 96)], "d8a56b85125d2bf8"),
+    "2d-default": ([(True, 11, 71), (True, 12, 79)], "2b9bd6325a8f8e99"),
+    "2d-first-plan": ([(True, 11, 71), (True, 14, 82)], "cdc8a361efb336b9"),
+    "2d-pibt-shield": ([(True, 11, 71), (True, 14, 82)], "cdc8a361efb336b9"),
     "2d-unshielded": ([(True, 18, 99), (False, 64, 359)], "318740f821ee406b"),
-    "2d-pibt-alone": ([(True, 11, 71), (True, 12, 79)], "cdfd30b847e7353e"),
+    "2d-pibt-alone": ([(True, 11, 71), (True, 12, 79)], "2b9bd6325a8f8e99"),
+    "2d-pibt-unguided": ([(True, 11, 71), (True, 12, 79)], "cdfd30b847e7353e"),  # as before the guide paths
     "2d-primalc": ([(True, 11, 71), (True, 12, 79)], "b61563512339f4a9"),
-    "3d-default": ([(True, 8, 45), (True, 13, 52)], "98bb88723d5fddca"),
+    "3d-default": ([(True, 8, 45), (True, 13, 52)], "b2ce8c200d07b8fe"),
     "3d-primalc-pibt-shield": ([(True, 8, 45), (True, 13, 52)], "6866cba8c4b0c315"),
     "3d-unshielded": ([(True, 8, 46), (True, 14, 55)], "81ff0860c9a6b094"),
 }

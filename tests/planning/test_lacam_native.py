@@ -17,21 +17,22 @@ from primalctl.planning.rules import progress_rule
 from primalctl.planning.shield import DistanceRanker, PibtShield
 
 
-def started(world: World, seed: int = 0):
+def started(world: World, seed: int = 0, guide_margin: int | None = None):
     env = MAPFEnv(world=world, view_size=3, copy_obs=False, max_steps=256)
     env.reset(options={"world": world})
-    ranker, shield = DistanceRanker(seed), PibtShield(seed)
+    ranker, shield = DistanceRanker(seed, guide_margin), PibtShield(seed)
     ranker.reset(env)
     shield.reset(env)
     return env, ranker, shield
 
 
-def both(world: World, budget: SearchBudget, max_depth: int = 256, seed: int = 0, samples: int = 1):
+def both(world: World, budget: SearchBudget, max_depth: int = 256, seed: int = 0, samples: int = 1,
+         guide_margin: int | None = None):
     """The Python and the native search from the same start, and each ranker's generator state afterwards."""
-    env, ranker, shield = started(world, seed)
+    env, ranker, shield = started(world, seed, guide_margin)
     python = lacam_module.LacamSearch(env, ranker, shield, max_depth, samples=samples).run(budget)
     python_state = ranker.generator.bit_generator.state
-    env, ranker, shield = started(world, seed)
+    env, ranker, shield = started(world, seed, guide_margin)
     native = lacam_module.native_lacam(env, ranker, shield, budget, max_depth, samples)
     np.testing.assert_array_equal(env.occ.cells, env.grid.cells(world.starts))  # back at the start
     return python, native, python_state, ranker.generator.bit_generator.state
@@ -163,3 +164,18 @@ def test_a_search_that_runs_dry_proves_that_no_plan_exists():
     assert python.solved and native.solved and not native.exhausted
     budget, _, _, _ = both(room_and_a_swap(), SearchBudget(50))  # the budget ended it: no proof either
     assert not budget.solved and not budget.exhausted
+
+
+@pytest.mark.parametrize("name", ["2d-8-20%-12", "2d-16-30%-60-long", "2d-32-20%-64", "3d-5-20%-50"])
+@pytest.mark.parametrize("samples", [1, 3])
+def test_guided_searches_agree_between_native_and_python(name, samples):
+    (dim, side, density, agents, seed), nodes, _, _ = WORLDS[name]
+    world = random_world(np.random.default_rng(seed), dim, side, density, agents)
+    python, native, python_state, native_state = both(world, SearchBudget(nodes), samples=samples, guide_margin=4)
+    assert (native.solved, native.nodes) == (python.solved, python.nodes)
+    np.testing.assert_array_equal(native.cells, python.cells)
+    assert native_state == python_state
+    unguided = both(world, SearchBudget(nodes), samples=samples)[1]
+    assert not np.array_equal(native.cells, unguided.cells)  # the guide paths do steer the search
+    report = validate_paths(world, started(world)[0].grid.positions(native.cells), require_goals=native.solved)
+    assert report.valid and report.reached == native.solved, str(report)
