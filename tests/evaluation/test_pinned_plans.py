@@ -51,7 +51,7 @@ RECORDED: dict[str, tuple[list[tuple[bool, int, int]], str]] = {
     "2d-primalc": ([(True, 11, 71), (True, 12, 79)], "b61563512339f4a9"),
     "3d-default": ([(True, 8, 45), (True, 13, 52)], "b2ce8c200d07b8fe"),
     "3d-primalc-pibt-shield": ([(True, 8, 45), (True, 13, 52)], "6866cba8c4b0c315"),
-    "3d-unshielded": ([(True, 8, 46), (True, 14, 55)], "81ff0860c9a6b094"),
+    "3d-unshielded": ([(True, 8, 46), (True, 13, 52)], "17994c4a7ff47909"),
 }
 
 

@@ -1,11 +1,12 @@
-# The last leg of the shipped primal-3d-pred2-heuristic-view11.pt (70 minutes on one core, from the model of
-# continue-3d-pred2-heuristic-view11-grid.yaml: git show 2f3570c:primalctl/models/shipped/primal-3d-pred2-heuristic-view11.pt),
+# The last two legs of the shipped primal-3d-pred2-heuristic-view11.pt, both on one core: 70 minutes from the model
+# of continue-3d-pred2-heuristic-view11-grid.yaml (git show 2f3570c:primalctl/models/shipped/primal-3d-pred2-heuristic-view11.pt),
+# then 85 minutes with --seed 7 from that leg's model (git show cc9ea89:primalctl/models/shipped/primal-3d-pred2-heuristic-view11.pt),
 # for PRIMAL's own test on the cubes of side 16 and 32 (eval --dim 3 --shield none): the teams of 16, 32 and 64 that
 # test meets, on cubes of 16, 24 and 32 at 10% and 20%, with the test's step limit of 256; as the grid leg, greedy
 # DAgger under PRIMAL's sequential protocol, inflated ODrM* with LaCAM where it finds no plan in 0.3 s, goal cap 1.5.
 # A gradient step every 8 steps of the 8 workers (crowds make each step large: about 2,600 agent-steps).
 #   OMP_NUM_THREADS=1 primalctl train --config continue-3d-pred2-heuristic-view11-crowds \
-#     --init primalctl/models/shipped/primal-3d-pred2-heuristic-view11.pt --out RUN --minutes 70 --device cpu
+#     --init primalctl/models/shipped/primal-3d-pred2-heuristic-view11.pt --out RUN --minutes 85 --device cpu --seed 7
 dim: 3
 pred_step: 2
 workers: 8
