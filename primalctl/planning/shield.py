@@ -149,25 +149,22 @@ class DistanceRanker(RankingPolicy):
     observes = False  # needs no observation, only where the agents stand (a search skips observing for it)
 
     def __init__(self, seed: int = 0, guide_margin: int | None = None) -> None:
-        if guide_margin is not None and guide_margin < 0:
-            raise ValueError(f"the guide paths' margin must be >= 0 (got {guide_margin})")
         self.seed = seed
-        self.guide_margin = guide_margin
         self._rng = np.random.default_rng(seed)
-        self.guide = NO_GUIDE
-        self._pending = False
+        self._guide = EpisodeGuide(guide_margin, seed)
 
     def reset(self, env: MAPFEnv) -> None:
         self._rng = np.random.default_rng(episode_seed(self.seed + 1, env))
-        self._pending = self.guide_margin is not None
+        self._guide.reset()
+
+    @property
+    def guide(self) -> tuple[np.ndarray, np.ndarray]:
+        """The guide paths laid so far (``NO_GUIDE`` before the episode's first ranking or without a margin)."""
+        return self._guide.laid
 
     def guide_for(self, env: MAPFEnv) -> tuple[np.ndarray, np.ndarray]:
-        """The episode's guide paths (``lay_guide``), laid from where the agents stand at the first call after
-        ``reset``, so that laying them counts in the first step's time (``NO_GUIDE`` without a margin)."""
-        if self._pending:
-            self.guide = lay_guide(env, self.guide_margin, episode_seed(self.seed + 2, env))
-            self._pending = False
-        return self.guide
+        """The episode's guide paths (``EpisodeGuide.paths``)."""
+        return self._guide.paths(env)
 
     @property
     def generator(self) -> np.random.Generator:
@@ -187,16 +184,37 @@ def lay_guide(env: MAPFEnv, margin: int, seed: int) -> tuple[np.ndarray, np.ndar
     each at most ``margin`` steps longer than the agent's distance, ``GUIDE_PASSES`` passes over the team (one
     where the first leaves no collision), the planning order drawn from ``seed``: the keys
     (agent * volume + cell, ascending) of every path's cells but its goal, and the move each path makes there."""
-    key = (margin, seed, env.occ.cells.tobytes(), np.asarray(env.goal_cells).tobytes())
-    if _GUIDES.get(env, (None,))[0] != key:  # a search's restarts reset the ranker: lay the paths once
-        keys, actions, _, _ = _native.guide_paths(env.grid.blocked, env.grid.pad, env.occ.cells.copy(),
-                                                  np.ascontiguousarray(env.goal_cells, dtype=np.int64),
-                                                  env.goal_distances(), margin, seed, -1.0, GUIDE_PASSES)
-        _GUIDES[env] = key, (np.asarray(keys), np.asarray(actions))
-    return _GUIDES[env][1]
+    keys, actions, _, _ = _native.guide_paths(env.grid.blocked, env.grid.pad, env.occ.cells.copy(),
+                                              np.ascontiguousarray(env.goal_cells, dtype=np.int64),
+                                              env.goal_distances(), margin, seed, GUIDE_PASSES)
+    return np.asarray(keys), np.asarray(actions)
 
 
-_GUIDES: WeakKeyDictionary = WeakKeyDictionary()  # env -> (what decided its last guide paths, those paths)
+class EpisodeGuide:
+    """A ranker's guide paths over episodes (``margin`` None: none). ``paths(env)`` lays them at the first call
+    after ``reset``, from where the agents stand then, so that laying them counts in the first step's time; a
+    reset on the same start (a search's restart) keeps the paths it laid."""
+
+    def __init__(self, margin: int | None, seed: int = 0) -> None:
+        if margin is not None and margin < 0:
+            raise ValueError(f"the guide paths' margin must be >= 0 (got {margin})")
+        self.margin = margin
+        self.seed = seed
+        self.laid = NO_GUIDE
+        self._key: tuple | None = None  # what decided the paths laid
+        self._pending = False
+
+    def reset(self) -> None:
+        self._pending = self.margin is not None
+
+    def paths(self, env: MAPFEnv) -> tuple[np.ndarray, np.ndarray]:
+        if self._pending:
+            seed = episode_seed(self.seed + 2, env)
+            key = (seed, env.occ.cells.tobytes(), np.asarray(env.goal_cells).tobytes())
+            if key != self._key:
+                self.laid, self._key = lay_guide(env, self.margin, seed), key
+            self._pending = False
+        return self.laid
 
 
 def guided(env: MAPFEnv, preferences: np.ndarray, keys: np.ndarray, actions: np.ndarray) -> np.ndarray:

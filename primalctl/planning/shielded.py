@@ -21,7 +21,7 @@ from primalctl.core.observation import ObservationSpec
 from primalctl.planning.base import BatchPolicy, RankingPolicy
 from primalctl.planning.lacam import LACAM_RESTART_NODES, SearchBudget, SearchResult, lacam, refine
 from primalctl.planning.rules import ProgressRule, progress_rule
-from primalctl.planning.shield import NO_GUIDE, PibtShield, distance_first, episode_seed, guided, lay_guide
+from primalctl.planning.shield import EpisodeGuide, PibtShield, distance_first, episode_seed, guided
 
 
 class Shielded(BatchPolicy):
@@ -159,16 +159,13 @@ class Searched(BatchPolicy):
 class DistanceGuided(RankingPolicy):
     """A ranking policy's preferences re-ordered distance first (``planning.shield.distance_first``): the policy
     breaks the ties of PIBT's shortest-path order. With ``guide_margin`` (not None), on a cell of its guide path
-    (``planning.shield.lay_guide``, laid at each episode's first ranking) an agent prefers the path's next move
+    (``planning.shield.EpisodeGuide``, laid at each episode's first ranking) an agent prefers the path's next move
     before those."""
 
     def __init__(self, ranker: RankingPolicy, guide_margin: int | None = None, seed: int = 0) -> None:
         self.ranker = ranker
         self.name = ranker.name
-        self.guide_margin = guide_margin
-        self.seed = seed
-        self.guide = NO_GUIDE
-        self._pending = False
+        self.guide = EpisodeGuide(guide_margin, seed)
 
     @property
     def observation(self) -> ObservationSpec | None:
@@ -192,13 +189,10 @@ class DistanceGuided(RankingPolicy):
 
     def reset(self, env: MAPFEnv) -> None:
         self.ranker.reset(env)
-        self._pending = self.guide_margin is not None
+        self.guide.reset()
 
     def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        if self._pending:  # laid at the episode's first ranking, so that its time counts in the first step's
-            self.guide = lay_guide(env, self.guide_margin, episode_seed(self.seed + 2, env))
-            self._pending = False
-        return guided(env, distance_first(env, self.ranker.preferences(env, obs, info)), *self.guide)
+        return guided(env, distance_first(env, self.ranker.preferences(env, obs, info)), *self.guide.paths(env))
 
 
 def guided_move(shield: PibtShield, env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:

@@ -1,7 +1,6 @@
 #include "guide.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -79,12 +78,8 @@ private:
 }  // namespace
 
 GuidePaths guide_paths(const Grid& g, int64_t n, const int64_t* starts, const int64_t* goals, const int32_t* dist,
-                       int64_t margin, uint64_t seed, double seconds, int64_t max_passes) {
+                       int64_t margin, uint64_t seed, int64_t max_passes) {
     if (margin < 0) throw std::invalid_argument("the guide paths' margin must be >= 0");
-    using Clock = std::chrono::steady_clock;
-    const bool timed = seconds >= 0.0;
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(timed ? seconds : 0.0));
     std::vector<int64_t> offsets(g.n_actions());
     for (int a = 0; a < g.n_actions(); ++a) offsets[a] = g.action_offset(a);
     Table table(g, n, goals);
@@ -104,7 +99,6 @@ GuidePaths guide_paths(const Grid& g, int64_t n, const int64_t* starts, const in
     GuidePaths out;
     int64_t total = 0, last = -1, fewest = -1;
     while ((out.passes < 2 || total < last) && (max_passes < 0 || out.passes < max_passes)) {
-        if (timed && out.passes > 0 && Clock::now() >= deadline) break;
         last = out.passes == 0 ? -1 : total;
         std::shuffle(order.begin(), order.end(), rng);
         for (int64_t i : order) {

@@ -25,10 +25,10 @@ struct GuidePaths {
     int64_t collisions = 0;       // of the paths kept
 };
 
-// starts, goals: n cells; dist: n x volume distances to the goals (-1: unreachable). Stops after the pass under
-// way once `seconds` of wall time have passed (< 0: no clock), and after `max_passes` passes (< 0: no bound).
+// starts, goals: n cells; dist: n x volume distances to the goals (-1: unreachable). At most `max_passes` passes
+// (< 0: no bound).
 GuidePaths guide_paths(const Grid& g, int64_t n, const int64_t* starts, const int64_t* goals, const int32_t* dist,
-                       int64_t margin, uint64_t seed, double seconds = -1.0, int64_t max_passes = -1);
+                       int64_t margin, uint64_t seed, int64_t max_passes = -1);
 
 // The guide's action for agent i on `cell`, or -1 where the cell is not on its path (binary search of the keys).
 inline int guide_action(const int64_t* keys, const int8_t* actions, int64_t size, int64_t key) {

@@ -19,8 +19,7 @@ namespace {
 // action, as numpy fills an (n, actions) array; equal keys (walls) keep their action order.
 class DistanceRanker {
 public:
-    DistanceRanker(const Grid& g, int64_t n, const int32_t* dist, Pcg64& rng, const LacamProblem& p)
-        : g_(g), n_(n), dist_(dist), rng_(rng), p_(p) {}
+    DistanceRanker(const LacamProblem& p, Pcg64& rng) : g_(*p.grid), n_(p.n), dist_(p.dist), rng_(rng), p_(p) {}
 
     void rank(const int64_t* cells, int8_t* prefs) {
         const int64_t m = g_.n_actions();
@@ -91,7 +90,7 @@ struct Before {
 class Search {
 public:
     Search(const LacamProblem& p, Pcg64& rng)
-        : p_(p), g_(*p.grid), n_(p.n), m_(g_.n_actions()), ranker_(g_, p.n, p.dist, rng, p),
+        : p_(p), g_(*p.grid), n_(p.n), m_(g_.n_actions()), ranker_(p, rng),
           swap_{p.dist, p.goals}, occ_(static_cast<size_t>(g_.volume), 0), reserved_(occ_.size(), 0),
           fixed_(static_cast<size_t>(n_), -1), prefs_(static_cast<size_t>(n_ * m_)), actions_(fixed_.size()),
           placed_(p.start, p.start + n_), drawn_(p.samples > 1 ? static_cast<size_t>(n_ * m_) : 0) {

@@ -333,8 +333,7 @@ nb::tuple lacam_search_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int
 
 // Guide paths by space utilisation optimisation (guide.hpp): (keys, actions, passes, collisions).
 nb::tuple guide_paths_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int64_t> starts, Arr<const int64_t> goals,
-                         Arr<const int32_t> dist, int64_t margin, uint64_t seed, double seconds,
-                         int64_t max_passes) {
+                         Arr<const int32_t> dist, int64_t margin, uint64_t seed, int64_t max_passes) {
     Grid g = make_grid(blocked, pad);
     const int64_t n = static_cast<int64_t>(starts.size());
     require_size(goals, n, "goals");
@@ -344,7 +343,7 @@ nb::tuple guide_paths_py(Arr<const uint8_t> blocked, int64_t pad, Arr<const int6
     GuidePaths r;
     {
         nb::gil_scoped_release release;
-        r = guide_paths(g, n, starts.data(), goals.data(), dist.data(), margin, seed, seconds, max_passes);
+        r = guide_paths(g, n, starts.data(), goals.data(), dist.data(), margin, seed, max_passes);
     }
     auto* keys = new std::vector<int64_t>(std::move(r.keys));
     nb::capsule kown(keys, [](void* q) noexcept { delete static_cast<std::vector<int64_t>*>(q); });
@@ -386,8 +385,7 @@ NB_MODULE(_native, m) {
           nb::arg("guide_keys"), nb::arg("guide_actions"),
           "LaCAM over the PIBT shield with shortest-path preferences, ties drawn from a PCG64 state.");
     m.def("guide_paths", &guide_paths_py, nb::arg("blocked"), nb::arg("pad"), nb::arg("starts"), nb::arg("goals"),
-          nb::arg("dist"), nb::arg("margin"), nb::arg("seed"), nb::arg("seconds") = -1.0,
-          nb::arg("max_passes") = -1,
+          nb::arg("dist"), nb::arg("margin"), nb::arg("seed"), nb::arg("max_passes") = -1,
           "Guide paths by space utilisation optimisation: sorted agent * volume + cell keys and each one's action.");
     m.def("heuristic_views", &heuristic_views_py, "Fill the heuristic channels (moves on a shortest path to the goal).");
 #ifdef PRIMALCTL_WITH_EXPERT
