@@ -163,8 +163,10 @@ def eval_cmd(
     plots: Annotated[bool, _opt("Write DIR/success.png and episode_length.png (--no-plots: skip them and "
                                 "matplotlib, about a second per command).", OUTPUT, "--plots/--no-plots")] = True,
     device: Annotated[str | None, _opt("auto, cpu or cuda (for the model). \\[default: auto]", RUN)] = None,
-    bf16: Annotated[bool | None, _opt("Run the network in bfloat16 (faster on CPUs with bf16 and on GPUs). "
-                                      "\\[default: off]", RUN, "--bf16/--no-bf16")] = None,
+    bf16: Annotated[bool | None, _opt("Run the network in bfloat16: about half the network's time "
+                                      "where the device runs it natively (AVX-512 BF16 or AMX CPUs, recent GPUs). "
+                                      "\\[default: on under a shield where the device runs it natively, else off]",
+                                      RUN, "--bf16/--no-bf16")] = None,
     workers: Annotated[int, _opt("Episodes in parallel processes.", RUN)] = 1,
 ) -> None:
     """Evaluate a policy: success, episode length, sum of costs and more per cell of worlds.

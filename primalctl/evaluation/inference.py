@@ -43,7 +43,10 @@ class Inference:
     search's first try before it restarts with other priorities and twice as many (0: no restarts);
     ``progress_rule``: a rule of ``planning.rules`` the search applies to every configuration it generates (None:
     none); ``guide_margin``: under a shield, the guide paths' margin (``planning.shield.lay_guide``: on a cell of
-    its guide path an agent prefers the path's next move; -1: no guide paths)."""
+    its guide path an agent prefers the path's next move; -1: no guide paths). ``bf16``: the network in bfloat16;
+    by default on under a shield where the device runs bfloat16 natively (``models.policy.native_bf16``: there the
+    network breaks the ties of a distance-first order, and its plans solve what float32's do in less time,
+    docs/evaluation.md), off without one (PRIMAL's test acts on the argmax, which bfloat16's rounding moves)."""
 
     policy: str = "model"
     dim: int = 2
@@ -53,7 +56,7 @@ class Inference:
     view: int | None = None
     sample: bool | None = None
     temperature: float = 1.0
-    bf16: bool = False
+    bf16: bool | None = None
     device: str = "cpu"
     shield: str | None = None
     lacam_nodes: int | None = None
@@ -94,7 +97,12 @@ class Inference:
         restart = LACAM_RESTART_NODES if self.lacam_restart is None else self.lacam_restart
         restart = restart if shield == "lacam" else 0
         guide = (GUIDE_MARGIN if self.guide_margin is None else self.guide_margin) if shield != "none" else -1
-        return replace(self, shield=shield, sample=sample, heuristic=heuristic, lacam_refine=refine,
+        bf16 = self.bf16
+        if bf16 is None:
+            from primalctl.models.policy import native_bf16
+
+            bf16 = model and shield != "none" and native_bf16(self.device)
+        return replace(self, shield=shield, sample=sample, heuristic=heuristic, lacam_refine=refine, bf16=bf16,
                        lacam_samples=samples, lacam_restart=restart, guide_margin=guide,
                        checkpoint=None if self.checkpoint is None else str(self.checkpoint))
 
@@ -108,7 +116,7 @@ class Inference:
         model = self.policy == "model"
         for flag, given in (("--checkpoint", self.checkpoint is not None), ("--heuristic", self.heuristic),
                             ("--sample", self.sample), ("--temperature", self.temperature != 1.0),
-                            ("--view", self.view is not None)):
+                            ("--bf16", self.bf16), ("--view", self.view is not None)):
             if not model and given:
                 return f"{flag} is for --policy model, not {self.policy}"
         if self.view is not None and self.checkpoint is not None:

@@ -69,12 +69,10 @@ class FeatureCache:
 
 class TeamActor:
     def __init__(self, net: PrimalNet, prediction: str = "boltzmann",
-                 device: torch.device | str = "cpu", seed: int = 0, bf16: bool = False,
-                 cache_features: bool = False) -> None:
+                 device: torch.device | str = "cpu", seed: int = 0, cache_features: bool = False) -> None:
         self.net = net
         # one team acting step after step (evaluation): encode only the agents whose observation changed
         self.cache = FeatureCache() if cache_features else None
-        self.bf16 = bf16  # run acting forward passes under bfloat16 autocast (inference only)
         self.pred_step = net.spec.pred_steps  # the network's own observation spec says how many prediction maps
         self.greedy_prediction = prediction == "greedy"
         self.device = torch.device(device)
@@ -94,9 +92,6 @@ class TeamActor:
         if self.cache is not None:
             self.cache.clear()
 
-    def _autocast(self):
-        return torch.autocast(self.device.type, dtype=torch.bfloat16, enabled=self.bf16)
-
     def initial_state(self, agents: int) -> State:
         return self.net.initial_state(agents, self.device)
 
@@ -105,9 +100,8 @@ class TeamActor:
         """Run the prediction phase (if any) and return the full observations and valid masks."""
         if self.pred_step:
             mirrors = [self._mirror(env) for env in envs]
-            with self._autocast():
-                future = predict_cells(self.net, envs, mirrors, state, self.pred_step, self.greedy_prediction,
-                                       self.generator, self.device)
+            future = predict_cells(self.net, envs, mirrors, state, self.pred_step, self.greedy_prediction,
+                                   self.generator, self.device)
             for env, cells in zip(envs, future, strict=True):
                 env.set_prediction_cells(cells)
         view = np.concatenate([env.observer.view for env in envs])
@@ -119,11 +113,10 @@ class TeamActor:
     def forward(self, envs: list[MAPFEnv], state: State) -> tuple[np.ndarray, np.ndarray, np.ndarray, NetOutput]:
         """Observe (prediction phase included) and run the network once: views, goals, valid masks, outputs."""
         view, goal, valid = self.observe(envs, state)
-        with self._autocast():
-            if self.cache is not None and len(envs) == 1:
-                out = self.net.step_features(self.cache(self.net, view, goal, self.device), state)
-            else:
-                out = self.net(*to_tensors([view], [goal], self.device), state)
+        if self.cache is not None and len(envs) == 1:
+            out = self.net.step_features(self.cache(self.net, view, goal, self.device), state)
+        else:
+            out = self.net(*to_tensors([view], [goal], self.device), state)
         return view, goal, valid, out
 
     @torch.no_grad()

@@ -78,16 +78,24 @@ class PrimalNet(nn.Module):
         self.value = nn.Linear(lstm, 1)
         self.block = nn.Linear(lstm, 1)
 
-    def for_inference(self) -> PrimalNet:
+    def for_inference(self, bf16: bool = False) -> PrimalNet:
         """Evaluation mode with the convolutions in channels-last layout, which oneDNN runs faster on CPUs for
         these small channel counts (1024 agents, 2D: 125 against 203 ms per forward on one thread; logits
-        differ from the default layout by float rounding, about 1e-5), and its activations computed in place. In
-        place; returns the network (for inference only: no gradients through it)."""
+        differ from the default layout by float rounding, about 1e-5), and its activations computed in place;
+        ``bf16``: its weights, inputs, recurrent state and outputs in bfloat16 (cast once here, not at every
+        forward as autocast would). In place; returns the network (for inference only: no gradients through it)."""
         self.channels_last()
         for module in self.encoder.modules():  # in place: no new tensor per activation (1000 agents, 2D, two
             if isinstance(module, nn.ReLU):    # threads: the encoder's 238 against 137 ms; the same values)
                 module.inplace = True
+        if bf16:
+            self.to(torch.bfloat16)
         return self.eval()
+
+    @property
+    def dtype(self) -> torch.dtype:
+        """The weights' floating type (float32; bfloat16 after ``for_inference(bf16=True)``): inputs are cast to it."""
+        return self.fc_in.weight.dtype
 
     def channels_last(self) -> PrimalNet:
         """The convolutions' weights and inputs in channels-last layout (oneDNN's faster one for these channel
@@ -99,16 +107,18 @@ class PrimalNet(nn.Module):
         return self
 
     def initial_state(self, batch: int, device: torch.device | str = "cpu") -> tuple[torch.Tensor, torch.Tensor]:
-        size = self.cfg.size("lstm")
-        return torch.zeros(1, batch, size, device=device), torch.zeros(1, batch, size, device=device)
+        size, dtype = self.cfg.size("lstm"), self.dtype
+        return (torch.zeros(1, batch, size, device=device, dtype=dtype),
+                torch.zeros(1, batch, size, device=device, dtype=dtype))
 
     def features(self, view: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
         """Per-sample features before the LSTM: view (B, C, V..) float, goal (B, D+1).
 
         The goal distance enters in units of the view side, so that it is on the scale of the other inputs.
         """
-        goal = goal * self.goal_scale
-        x = torch.cat([self.encoder(view), self.goal(goal)], dim=1)
+        dtype = self.dtype
+        goal = goal.to(dtype) * self.goal_scale
+        x = torch.cat([self.encoder(view.to(dtype)), self.goal(goal)], dim=1)
         x = torch.relu(self.fc_in(x))
         return self.norm(torch.relu(self.fc2(torch.relu(self.fc1(x))) + x))
 

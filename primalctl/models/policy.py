@@ -40,18 +40,18 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
                  source: str = "", seed: int = 0, bf16: bool = False, temperature: float = 1.0) -> None:
         if not temperature > 0:
             raise ConfigError(f"temperature {temperature} must be above 0 (1: the policy's own probabilities)")
-        self.net = net.to(device).for_inference()
+        self.net = net.to(device).for_inference(bf16=bf16)
         self.cfg = cfg
         self.spec: ObservationSpec = net.spec
         self.sample = sample
         self.temperature = temperature
         self.source = source
         self.seed = seed
-        self.actor = TeamActor(self.net, cfg.prediction, device, seed=seed, bf16=bf16,
-                               cache_features=True)
+        self.actor = TeamActor(self.net, cfg.prediction, device, seed=seed, cache_features=True)
         self.state = None
         extra = " + heuristic channels" if self.spec.heuristic else ""
         how = "" if not sample else ", sampled" if temperature == 1.0 else f", sampled at temperature {temperature:g}"
+        how += ", bf16" if bf16 else ""
         kind = "PRIMALc" if self.spec.pred_steps else "PRIMAL"
         self.name = f"{kind}{extra} ({Path(source).name or 'model'}{how})"
 
@@ -107,10 +107,21 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
         self.actor.generator.set_state(stream)
 
 
+def native_bf16(device: str) -> bool:
+    """Whether ``device`` ('auto', 'cpu' or 'cuda') runs bfloat16 natively: a CUDA GPU that supports it, or a CPU
+    with AVX-512 BF16 or AMX (oneDNN's own check). There the network's bfloat16 forward takes about half float32's
+    time from a hundred agents on; elsewhere bfloat16 is emulated and slower."""
+    dev = pick_device(device)
+    if dev.type == "cuda":
+        return torch.cuda.is_bf16_supported()
+    return bool(torch.ops.mkldnn._is_mkldnn_bf16_supported())
+
+
 @dataclass(frozen=True)
 class Acting:
     """How a loaded model acts: greedy, or its preferences and actions ``sample``d at ``temperature`` (which scales
-    the logits); ``bf16`` runs the network under bfloat16 autocast (faster on CPUs with bf16 support and on GPUs)."""
+    the logits); ``bf16`` runs the network in bfloat16 (``PrimalNet.for_inference``: faster on CPUs with bf16
+    support and on GPUs)."""
 
     sample: bool = False
     temperature: float = 1.0

@@ -199,13 +199,18 @@ def test_sampled_policy_says_so_in_its_name(tmp_path):
     names = {}
     for extra in (["--greedy"], [], ["--temperature", "0.5"]):
         out = tmp_path / str(len(extra))
-        res = runner.invoke(app, ["eval", "--agents", "3", "--size", "8", "--episodes", "2", *extra, "--out", str(out)])
+        res = runner.invoke(app, ["eval", "--agents", "3", "--size", "8", "--episodes", "2", "--no-bf16", *extra,
+                                  "--out", str(out)])
         assert res.exit_code == 0, res.output
         names[len(extra)] = json.loads((out / "results.json").read_text())[0]["policy"]
     model = "PRIMAL + heuristic channels (primal-2d-pred0-heuristic.pt"
     lacam = "LaCAM + LNS 1000, guide paths +5"
     assert names == {1: f"{model}), {lacam}", 0: f"{model}, sampled), {lacam}",
                      2: f"{model}, sampled at temperature 0.5), {lacam}"}
+    res = runner.invoke(app, ["eval", "--agents", "3", "--size", "8", "--episodes", "1", "--bf16", "--out",
+                              str(tmp_path / "b")])
+    assert res.exit_code == 0, res.output
+    assert json.loads((tmp_path / "b" / "results.json").read_text())[0]["policy"] == f"{model}, sampled, bf16), {lacam}"
 
 
 def test_heuristic_flag_names_its_shipped_file_and_refuses_checkpoints_without_the_channels(tmp_path):
@@ -359,6 +364,7 @@ def install_fake(monkeypatch, fake):
 
     module = types.ModuleType("primalctl.models.policy")
     module.load_policy, module.Acting = fake.load_policy, fake.Acting
+    module.native_bf16 = lambda device: True  # a device that runs bfloat16 natively
     checkpoint = types.ModuleType("primalctl.models.checkpoint")
     checkpoint.observation_of = fake.observation_of
     monkeypatch.setitem(sys.modules, "primalctl.models", types.ModuleType("primalctl.models"))
@@ -381,10 +387,11 @@ def test_model_policy_gets_its_options_and_the_prediction_channels(tmp_path, mon
     assert policy == "fake-model, LaCAM + LNS 1000, guide paths +5"
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--dim", "3",
                            "--out", str(tmp_path / "m3")]))
-    assert fake.calls[-1] == (None, 3, 0, "auto", True, False, False, 1.0)  # sampled under the shield by default
+    # sampled, and in bfloat16 where the device runs it natively (the fake's does), under the shield by default
+    assert fake.calls[-1] == (None, 3, 0, "auto", True, True, False, 1.0)
     ok(runner.invoke(app, ["eval", "--size", "8", "--agents", "3", "--episodes", "1", "--heuristic",
                            "--out", str(tmp_path / "mh")]))
-    assert fake.calls[-1] == (None, 2, 0, "auto", True, False, True, 1.0)
+    assert fake.calls[-1] == (None, 2, 0, "auto", True, True, True, 1.0)
 
 
 def test_unreadable_checkpoint_is_one_line_naming_it(tmp_path, monkeypatch):

@@ -25,7 +25,20 @@ def test_the_defaults_are_filled_in_once():
     assert model.resolved() == model  # resolving twice changes nothing
 
 
+@pytest.mark.parametrize("native", [True, False])
+def test_bf16_by_default_under_a_shield_where_the_device_runs_it_natively(monkeypatch, native):
+    import primalctl.models.policy as models
+
+    monkeypatch.setattr(models, "native_bf16", lambda device: native)
+    assert Inference().resolved().bf16 is native  # the network breaks the shield's ties
+    assert Inference(shield="pibt").resolved().bf16 is native
+    assert Inference(shield="none").resolved().bf16 is False  # PRIMAL's test acts on the argmax
+    assert Inference(policy="pibt").resolved().bf16 is False  # no network
+    assert Inference(bf16=False).resolved().bf16 is False and Inference(bf16=True, shield="none").resolved().bf16
+
+
 @pytest.mark.parametrize("options, message", [
+    ({"policy": "pibt", "bf16": True}, "--bf16 is for --policy model, not pibt"),
     ({"policy": "astar"}, "--policy 'astar' is not one of model, pibt, shortest-path"),
     ({"policy": "pibt", "checkpoint": "x.pt"}, "--checkpoint is for --policy model, not pibt"),
     ({"policy": "pibt", "shield": "none"}, "without one it is --policy shortest-path"),

@@ -74,3 +74,28 @@ def test_valid_and_blocking_losses_decrease_on_a_fixed_batch():
         opt.step()
     assert losses[-1][0] < 0.8 * losses[0][0]
     assert losses[-1][1] < 0.8 * losses[0][1]
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_bf16_inference_casts_once_and_stays_close_to_float32(dim):
+    """``for_inference(bf16=True)``: weights, recurrent state and outputs in bfloat16, float32 inputs cast at the
+    door, and logits within bfloat16's rounding of the float32 network's (same weights), over two recurrent steps."""
+    import copy
+
+    torch.manual_seed(0)
+    spec = ObservationSpec(dim, 11 if dim == 2 else 5, 2)
+    exact = build_network(spec, ModelConfig("small")).for_inference()
+    half = copy.deepcopy(exact).for_inference(bf16=True)
+    assert half.dtype == torch.bfloat16 and all(p.dtype == torch.bfloat16 for p in half.parameters())
+    b = 16
+    views = [(torch.rand((b,) + spec.view_shape) > 0.7).float() for _ in range(2)]
+    goals = [torch.randn(b, spec.goal_size) for _ in range(2)]
+    s32, s16 = exact.initial_state(b), half.initial_state(b)
+    assert s16[0].dtype == torch.bfloat16 and s32[0].dtype == torch.float32
+    with torch.inference_mode():
+        for view, goal in zip(views, goals, strict=True):
+            o32, o16 = exact(view, goal, s32), half(view, goal, s16)
+            s32, s16 = o32.state, o16.state
+            assert o16.logits.dtype == torch.bfloat16 and o16.state[0].dtype == torch.bfloat16
+            scale = o32.logits.abs().max().item()
+            assert (o16.logits.float() - o32.logits).abs().max().item() < 0.05 * scale + 0.02
