@@ -97,11 +97,11 @@ class Inference:
         restart = LACAM_RESTART_NODES if self.lacam_restart is None else self.lacam_restart
         restart = restart if shield == "lacam" else 0
         guide = (GUIDE_MARGIN if self.guide_margin is None else self.guide_margin) if shield != "none" else -1
-        bf16 = self.bf16
-        if bf16 is None:
+        bf16 = bool(self.bf16)
+        if self.bf16 is None and model and shield != "none":  # torch is imported only for a network
             from primalctl.models.policy import native_bf16
 
-            bf16 = model and shield != "none" and native_bf16(self.device)
+            bf16 = native_bf16(self.device)
         return replace(self, shield=shield, sample=sample, heuristic=heuristic, lacam_refine=refine, bf16=bf16,
                        lacam_samples=samples, lacam_restart=restart, guide_margin=guide,
                        checkpoint=None if self.checkpoint is None else str(self.checkpoint))
