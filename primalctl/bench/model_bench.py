@@ -22,7 +22,7 @@ from primalctl.core.generators import random_world
 from primalctl.models.checkpoint import spec_of
 from primalctl.models.config import ModelConfig, TrainConfig
 from primalctl.models.network import PrimalNet, build_network, count_parameters
-from primalctl.models.policy import ModelPolicy
+from primalctl.models.policy import ModelPolicy, native_bf16
 from primalctl.models.trainer import Trainer, pick_device
 from primalctl.planning.shield import PibtShield
 from primalctl.planning.shielded import DistanceGuided
@@ -180,7 +180,7 @@ def run_eval_bench(device: str = "cpu", agents: int = 1000, steps: int = 10, qui
              (3, "small", 0, True, True, 7)]
     if quick:
         cases = cases[:2]
-    bf16_ok = dev.type == "cuda" or torch.ops.mkldnn._is_mkldnn_bf16_supported()
+    bf16_ok = dev.type == "cuda" or native_bf16("cpu")  # bf16 rows on any GPU, and on CPUs that run it natively
     rows = []
     for dim, preset, pred, heuristic, shield, view in cases:
         size, density = (160, 0.0) if dim == 2 else (32, 0.1)
