@@ -121,6 +121,11 @@ def eval_cmd(
                                              "others' paths as rarely as it can; on a cell of its path an agent "
                                              "prefers the path's next move (-1: no guide paths). \\[default: 5]",
                                              INFERENCE)] = None,
+    score: Annotated[str | None, _opt("With a shield, which agents the network scores at each configuration: 'all', "
+                                      "or 'contested' (those with another agent in view, or whose first move "
+                                      "the shortest-path order and the guide path leave open; the others keep "
+                                      "their last scores and recurrent state). \\[default: all]",
+                                      INFERENCE)] = None,
     progress_rule: Annotated[str | None, _opt("With --shield lacam: a rule the search applies to every configuration "
                                               "it generates (primalctl/planning/rules/): 'deadlock', LaGAT's "
                                               "deadlock detection. \\[default: none]", INFERENCE)] = None,
@@ -197,7 +202,7 @@ def eval_cmd(
     flags = {"policy": policy, "checkpoint": checkpoint, "pred_step": pred_step, "heuristic": heuristic, "view": view,
              "shield": shield, "lacam_nodes": lacam_nodes, "time_limit": time_limit, "lacam_refine": lacam_refine,
              "lacam_samples": lacam_samples, "refine_time_limit": refine_time_limit, "lacam_restart": lacam_restart,
-             "guide_margin": guide_margin,
+             "guide_margin": guide_margin, "score": score,
              "progress_rule": progress_rule, "sample": sample, "temperature": temperature, "device": device,
              "bf16": bf16}
     given.update({k: v for k, v in flags.items() if v is not None})  # the command line over the file

@@ -24,6 +24,8 @@ LACAM_REFINE = 1000  # rounds of large neighbourhood search on a plan LaCAM foun
 MAX_REFINE = 1_000_000
 MAX_SAMPLES = 64  # --lacam-samples: PIBT runs per successor at most
 GUIDE_MARGIN = 5  # --guide-margin: steps a guide path may exceed the agent's distance (docs/evaluation.md: why)
+SCORES = ("all", "contested")  # --score: which agents the network scores under a shield
+DEFAULT_SCORE = "all"
 
 
 @dataclass(frozen=True)
@@ -46,7 +48,10 @@ class Inference:
     its guide path an agent prefers the path's next move; -1: no guide paths). ``bf16``: the network in bfloat16;
     by default on under a shield where the device runs bfloat16 natively (``models.policy.native_bf16``: there the
     network breaks the ties of a distance-first order, and its plans solve what float32's do in less time,
-    docs/evaluation.md), off without one (PRIMAL's test acts on the argmax, which bfloat16's rounding moves)."""
+    docs/evaluation.md), off without one (PRIMAL's test acts on the argmax, which bfloat16's rounding moves).
+    ``score``: under a shield, 'all' (the network scores every agent at every configuration) or 'contested' (only
+    the agents its order can move: another agent in view, or a first choice the shortest-path order and the guide
+    path leave open; ``planning.shielded.DistanceGuided``); a network with prediction maps scores all."""
 
     policy: str = "model"
     dim: int = 2
@@ -67,6 +72,7 @@ class Inference:
     lacam_restart: int | None = None
     progress_rule: str | None = None
     guide_margin: int | None = None
+    score: str | None = None
 
     @property
     def budget(self) -> SearchBudget:
@@ -102,8 +108,9 @@ class Inference:
             from primalctl.models.policy import native_bf16
 
             bf16 = native_bf16(self.device)
+        score = (DEFAULT_SCORE if self.score is None else self.score) if model and shield != "none" else None
         return replace(self, shield=shield, sample=sample, heuristic=heuristic, lacam_refine=refine, bf16=bf16,
-                       lacam_samples=samples, lacam_restart=restart, guide_margin=guide,
+                       lacam_samples=samples, lacam_restart=restart, guide_margin=guide, score=score,
                        checkpoint=None if self.checkpoint is None else str(self.checkpoint))
 
     def _problem(self) -> str | None:
@@ -116,7 +123,8 @@ class Inference:
         model = self.policy == "model"
         for flag, given in (("--checkpoint", self.checkpoint is not None), ("--heuristic", self.heuristic),
                             ("--sample", self.sample), ("--temperature", self.temperature != 1.0),
-                            ("--bf16", self.bf16), ("--view", self.view is not None)):
+                            ("--bf16", self.bf16), ("--view", self.view is not None),
+                            ("--score", self.score is not None)):
             if not model and given:
                 return f"{flag} is for --policy model, not {self.policy}"
         if self.view is not None and self.checkpoint is not None:
@@ -137,6 +145,10 @@ class Inference:
         return self._guide_problem() or self._budget_problem(self._shield())
 
     def _guide_problem(self) -> str | None:
+        if self.score is not None and self.score not in SCORES:
+            return f"--score {self.score!r} is not one of {', '.join(SCORES)}"
+        if self.score is not None and self._shield() == "none":
+            return "--score picks the agents a shield's network scores; there is no shield here (drop --score)"
         if self.guide_margin is not None and self._shield() == "none":
             return "--guide-margin sets the guide paths of a shield's preferences; there is no shield here"
         if self.guide_margin is not None and self.guide_margin < -1:
@@ -201,6 +213,8 @@ class Inference:
             del options["refine_time_limit"]
         if options["guide_margin"] in (None, -1):  # no guide paths, as before the option: older journals resume
             del options["guide_margin"]
+        if options["score"] in (None, "all"):  # every agent scored, as before the option: older journals resume
+            del options["score"]
         if options["lacam_restart"] in (None, 0):  # one search, as before the option: older journals resume
             del options["lacam_restart"]
         if self.policy == "model":

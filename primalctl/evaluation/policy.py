@@ -202,4 +202,7 @@ def model_policy(inference: Inference) -> BatchPolicy:
                                    heuristic=inference.heuristic, view=inference.view, acting=acting)
     if inference.shield == "none":
         return model
-    return named(shielded(DistanceGuided(model, guide_of(inference)), inference, model.name), inference)
+    contested = inference.score == "contested" and not model.spec.pred_steps  # PRIMALc scores every agent
+    ranker = DistanceGuided(model, guide_of(inference), contested=contested)
+    name = model.name + (", contested agents scored" if contested else "")
+    return named(shielded(ranker, inference, name), inference)

@@ -44,18 +44,24 @@ class FeatureCache:
         self.view: np.ndarray | None = None
         self.goal: np.ndarray | None = None
         self.features: torch.Tensor | None = None
+        self._borrowed = False  # view and goal are the caller's arrays (copied before writing rows into them)
         self.encoded = 0  # agents encoded, and agents asked for, since the last clear()
         self.asked = 0
 
-    def __call__(self, net: PrimalNet, view: np.ndarray, goal: np.ndarray, device: torch.device) -> torch.Tensor:
-        """(B, hidden) features of one team's observations (view uint8 (B, C, V..), goal (B, D+1))."""
+    def __call__(self, net: PrimalNet, view: np.ndarray, goal: np.ndarray, device: torch.device,
+                 rows: np.ndarray | None = None) -> torch.Tensor:
+        """(B, hidden) features of one team's observations (view uint8 (B, C, V..), goal (B, D+1)); ``rows``
+        (agent indices): the features of those agents alone, the others' cached ones left as they were."""
         n = len(view)
-        if self.features is None or self.view.shape != view.shape:
-            changed = np.arange(n)
+        fresh = self.features is None or self.view.shape != view.shape
+        ask = np.arange(n) if rows is None or fresh else rows  # nothing cached yet: encode everyone
+        if fresh:
+            changed = ask
         else:
-            changed = np.flatnonzero((view.reshape(n, -1) != self.view.reshape(n, -1)).any(1)
-                                     | (goal != self.goal).any(1))
-        self.asked += n
+            k = len(ask)
+            changed = ask[(view[ask].reshape(k, -1) != self.view[ask].reshape(k, -1)).any(1)
+                          | (goal[ask] != self.goal[ask]).any(1)]
+        self.asked += len(ask)
         self.encoded += len(changed)
         if len(changed) == n:
             self.features = net.features(*to_tensors([view], [goal], device))
@@ -63,8 +69,15 @@ class FeatureCache:
             new = net.features(*to_tensors([view[changed]], [goal[changed]], device))
             index = torch.from_numpy(changed).to(device)
             self.features = self.features.index_copy(0, index, new.to(self.features.dtype))
-        self.view, self.goal = view, goal
-        return self.features
+        if len(ask) == n:
+            self.view, self.goal, self._borrowed = view, goal, True
+        elif len(changed):
+            if self._borrowed:
+                self.view, self.goal, self._borrowed = self.view.copy(), self.goal.copy(), False
+            self.view[changed], self.goal[changed] = view[changed], goal[changed]
+        if rows is None:
+            return self.features
+        return self.features.index_select(0, torch.from_numpy(rows).to(device))
 
 
 class TeamActor:
@@ -118,6 +131,22 @@ class TeamActor:
         else:
             out = self.net(*to_tensors([view], [goal], self.device), state)
         return view, goal, valid, out
+
+    @torch.no_grad()
+    def forward_rows(self, env: MAPFEnv, state: State, rows: np.ndarray) -> tuple[NetOutput, State]:
+        """``forward`` for the agents ``rows`` (indices) of one team without prediction maps: their outputs, and
+        the team's recurrent state with theirs advanced and every other agent's as it was."""
+        if self.pred_step:
+            raise ValueError("forward_rows: PRIMALc's prediction phase needs every agent's state; use forward")
+        view, goal, _ = self.observe([env], state)
+        if self.cache is not None:
+            feats = self.cache(self.net, view, goal, self.device, rows)
+        else:
+            feats = self.net.features(*to_tensors([view[rows]], [goal[rows]], self.device))
+        index = torch.from_numpy(rows).to(self.device)
+        h, c = state
+        out = self.net.step_features(feats, (h.index_select(1, index), c.index_select(1, index)))
+        return out, (h.index_copy(1, index, out.state[0]), c.index_copy(1, index, out.state[1]))
 
     @torch.no_grad()
     def step(self, envs: list[MAPFEnv], state: State, *, sample: bool, valid_only: bool,

@@ -49,6 +49,8 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
         self.seed = seed
         self.actor = TeamActor(self.net, cfg.prediction, device, seed=seed, cache_features=True)
         self.state = None
+        self.logits: torch.Tensor | None = None  # (N, A) each agent's last scores (``focus``)
+        self._focus: np.ndarray | None = None
         extra = " + heuristic channels" if self.spec.heuristic else ""
         how = "" if not sample else ", sampled" if temperature == 1.0 else f", sampled at temperature {temperature:g}"
         how += ", bf16" if bf16 else ""
@@ -67,6 +69,9 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
         self.actor.forget(env)
         self.actor.generator.manual_seed(episode_seed(self.seed, env))
         self.state = self.actor.initial_state(env.config.num_agents)
+        self.logits = torch.zeros(env.config.num_agents, self.spec.num_actions, dtype=self.net.dtype,
+                                  device=self.actor.device)
+        self._focus = None
 
     @torch.inference_mode()
     def act(self, env: MAPFEnv, obs: dict | None = None, info: dict | None = None) -> np.ndarray:
@@ -78,32 +83,53 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
     @torch.inference_mode()
     def preferences(self, env: MAPFEnv, obs: dict | None = None, info: dict | None = None) -> np.ndarray:
         """(N, A) each agent's actions ranked by the network: by probability, or (``sample``) in an order drawn
-        from the policy at the temperature (``prediction.rank_actions``); the collision shield's input."""
-        _, _, _, out = self.actor.forward([env], self.state)
-        self.state = out.state
-        ranks = rank_actions(out.logits.float(), not self.sample, self.actor.generator, self.temperature)
+        from the policy at the temperature (``prediction.rank_actions``); the collision shield's input. After
+        ``focus``, the agents outside it are ranked from their last scores (drawn anew where sampled)."""
+        logits = self._advance(env)
+        ranks = rank_actions(logits.float(), not self.sample, self.actor.generator, self.temperature)
         return ranks.cpu().numpy()
 
+    def focus(self, agents: np.ndarray) -> None:
+        """Score only ``agents`` (N,) bool at the next ``preferences`` or ``remember``: the network encodes and
+        steps their observations alone, and every other agent keeps its last scores and its recurrent state
+        (before its first scoring: equal scores, its order then drawn at random where sampled). PRIMALc's
+        prediction phase needs every agent's state: a network with prediction maps scores everyone."""
+        self._focus = np.asarray(agents, dtype=bool)
+
+    def _advance(self, env: MAPFEnv) -> torch.Tensor:
+        """One step of the network from where ``env``'s agents stand (the agents of the last ``focus``, or all):
+        the recurrent state advanced, and (N, A) every agent's scores after it."""
+        focus, self._focus = self._focus, None
+        rows = None if focus is None or self.spec.pred_steps else np.flatnonzero(focus)
+        if rows is None or len(rows) == env.config.num_agents:
+            _, _, _, out = self.actor.forward([env], self.state)
+            self.state, self.logits = out.state, out.logits
+        elif len(rows):
+            out, self.state = self.actor.forward_rows(env, self.state, rows)
+            self.logits = self.logits.index_copy(0, torch.from_numpy(rows).to(self.logits.device), out.logits)
+        return self.logits
+
     def memory(self):
-        """The recurrent state now (a search keeps it per configuration, ``planning.lacam``)."""
-        return self.state
+        """The recurrent state and the last scores now (a search keeps them per configuration, ``planning.lacam``)."""
+        return self.state, self.logits
 
     def recall(self, memory) -> None:
-        """Continue from a recurrent state given by ``memory()``."""
-        self.state = memory
+        """Continue from what ``memory()`` returned."""
+        self.state, self.logits = memory
 
     def memory_bytes(self) -> int:
-        """Bytes of the recurrent state (the LSTM's h and c for every agent)."""
-        return 0 if self.state is None else sum(t.nelement() * t.element_size() for t in self.state)
+        """Bytes of one ``memory()``: the LSTM's h and c and the scores, for every agent."""
+        if self.state is None:
+            return 0
+        return sum(t.nelement() * t.element_size() for t in (*self.state, self.logits))
 
     @torch.inference_mode()
     def remember(self, env: MAPFEnv) -> None:
-        """The recurrent state ``preferences`` would leave, without ranking; PRIMALc's prediction phase draws from
-        the episode's random stream, which is put back where it was, so later draws are those of a search that
-        kept every configuration's state."""
+        """The recurrent state (and scores) ``preferences`` would leave, without ranking; PRIMALc's prediction
+        phase draws from the episode's random stream, which is put back where it was, so later draws are those
+        of a search that kept every configuration's state."""
         stream = self.actor.generator.get_state()
-        _, _, _, out = self.actor.forward([env], self.state)
-        self.state = out.state
+        self._advance(env)
         self.actor.generator.set_state(stream)
 
 

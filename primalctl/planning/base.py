@@ -54,6 +54,11 @@ class RankingPolicy(Protocol):
         it did not keep, ``planning.lacam``). Default: ``preferences``, its ranks discarded."""
         self.preferences(env, None, None)
 
+    def focus(self, agents: np.ndarray) -> None:
+        """(N,) bool: the agents whose order the next ``preferences`` or ``remember`` call decides a move with; the
+        others may be ranked as the policy last ranked them, their recurrent state kept (a network scores only the
+        agents it can help: ``planning.shielded.DistanceGuided``). Default: ignored, everyone is ranked."""
+
 
 class BatchPolicy(Protocol):
     """Actions for a whole team per call: (N,) int actions.

@@ -222,12 +222,30 @@ def guided(env: MAPFEnv, preferences: np.ndarray, keys: np.ndarray, actions: np.
     move from there) first where the agent stands on its guide path, the other moves in their order."""
     if len(keys) == 0:
         return preferences
-    n = preferences.shape[0]
-    query = np.arange(n, dtype=np.int64) * env.grid.volume + env.occ.cells
-    at = np.minimum(np.searchsorted(keys, query), len(keys) - 1)
-    hit = keys[at] == query
+    hit, at = on_guide(env, keys)
     first = (preferences == actions[at].astype(preferences.dtype)[:, None]) & hit[:, None]
     return np.take_along_axis(preferences, np.argsort(~first, axis=1, kind="stable"), axis=1)
+
+
+def on_guide(env: MAPFEnv, keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(N,) bool: the agents standing on a cell of their guide path (``keys`` as ``guided`` takes them), and (N,)
+    where each one's key lies in ``keys`` (meaningful where it stands on its path)."""
+    n = env.config.num_agents
+    if len(keys) == 0:
+        return np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
+    query = np.arange(n, dtype=np.int64) * env.grid.volume + env.occ.cells
+    at = np.minimum(np.searchsorted(keys, query), len(keys) - 1)
+    return keys[at] == query, at
+
+
+def open_first_choice(env: MAPFEnv, keys: np.ndarray) -> np.ndarray:
+    """(N,) bool: the agents whose first choice under ``distance_first`` and ``guided`` a ranker's order decides:
+    two moves or more are nearest their goal, and the agent stands on no cell of its guide path (``keys``). Every
+    other agent's first choice is the same whatever the ranker says."""
+    d = move_distances(env)
+    best = d.min(axis=1, keepdims=True)
+    tied = np.isfinite(best[:, 0]) & ((d == best).sum(axis=1) >= 2)
+    return tied & ~on_guide(env, keys)[0]
 
 
 def distance_first(env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:

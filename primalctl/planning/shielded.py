@@ -21,7 +21,7 @@ from primalctl.core.observation import ObservationSpec
 from primalctl.planning.base import BatchPolicy, RankingPolicy
 from primalctl.planning.lacam import LACAM_RESTART_NODES, SearchBudget, SearchResult, lacam, refine
 from primalctl.planning.rules import ProgressRule, progress_rule
-from primalctl.planning.shield import EpisodeGuide, PibtShield, distance_first, episode_seed, guided
+from primalctl.planning.shield import EpisodeGuide, PibtShield, distance_first, episode_seed, guided, open_first_choice
 
 
 class Shielded(BatchPolicy):
@@ -160,12 +160,26 @@ class DistanceGuided(RankingPolicy):
     """A ranking policy's preferences re-ordered distance first (``planning.shield.distance_first``): the policy
     breaks the ties of PIBT's shortest-path order. With ``guide_margin`` (not None), on a cell of its guide path
     (``planning.shield.EpisodeGuide``, laid at each episode's first ranking) an agent prefers the path's next move
-    before those."""
+    before those.
 
-    def __init__(self, ranker: RankingPolicy, guide_margin: int | None = None, seed: int = 0) -> None:
+    ``contested``: before each ranking, tell the policy (``RankingPolicy.focus``) which agents its order can move:
+    those with another agent in view (the shield may push them off their first choice, so every rank may count)
+    and those whose first choice is open (``planning.shield.open_first_choice``). An agent alone in view with its
+    first choice fixed takes that move whatever the policy says, so a network need not score it (the search keeps
+    its last ranks and recurrent state); only for a ranker that observes."""
+
+    def __init__(self, ranker: RankingPolicy, guide_margin: int | None = None, seed: int = 0,
+                 contested: bool = False) -> None:
         self.ranker = ranker
         self.name = ranker.name
         self.guide = EpisodeGuide(guide_margin, seed)
+        self.contested = contested and ranker.observes
+
+    def _focus(self, env: MAPFEnv) -> None:
+        if self.contested:
+            n = env.config.num_agents
+            in_view = env.observer.view[:, 1].reshape(n, -1).any(axis=1)  # channel 1: the other agents
+            self.ranker.focus(in_view | open_first_choice(env, self.guide.paths(env)[0]))
 
     @property
     def observation(self) -> ObservationSpec | None:
@@ -185,6 +199,7 @@ class DistanceGuided(RankingPolicy):
         return self.ranker.memory_bytes()
 
     def remember(self, env: MAPFEnv) -> None:
+        self._focus(env)
         self.ranker.remember(env)
 
     def reset(self, env: MAPFEnv) -> None:
@@ -192,6 +207,7 @@ class DistanceGuided(RankingPolicy):
         self.guide.reset()
 
     def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
+        self._focus(env)
         return guided(env, distance_first(env, self.ranker.preferences(env, obs, info)), *self.guide.paths(env))
 
 

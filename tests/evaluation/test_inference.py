@@ -23,6 +23,9 @@ def test_the_defaults_are_filled_in_once():
     assert (path.shield, path.sample, path.heuristic) == ("none", False, False)
     assert Inference(shield="lacam", time_limit=2.0).resolved().budget == SearchBudget(None, 2.0)
     assert model.resolved() == model  # resolving twice changes nothing
+    assert (model.score, unshielded.score, path.score) == ("all", None, None)  # a shield's network scores everyone
+    assert "score" not in model.fingerprint()["inference"]  # as before the option: older journals resume
+    assert Inference(score="contested").resolved().fingerprint()["inference"]["score"] == "contested"
 
 
 @pytest.mark.parametrize("native", [True, False])
@@ -62,6 +65,9 @@ def test_bf16_by_default_under_a_shield_where_the_device_runs_it_natively(monkey
     ({"policy": "shortest-path", "guide_margin": 5}, "there is no shield here"),
     ({"shield": "none", "guide_margin": 5}, "there is no shield here"),
     ({"policy": "pibt", "guide_margin": -2}, "--guide-margin -2 must be -1"),
+    ({"policy": "pibt", "score": "contested"}, "--score is for --policy model, not pibt"),
+    ({"shield": "none", "score": "contested"}, "there is no shield here (drop --score)"),
+    ({"score": "some"}, "--score 'some' is not one of all, contested"),
 ])
 def test_a_contradiction_is_one_line(options, message):
     with pytest.raises(EvaluationError, match=message.replace("(", r"\(").replace(")", r"\)")) as err:

@@ -41,7 +41,8 @@ def test_memories_recomputed_give_the_plan_of_memories_kept(stride, monkeypatch)
     world = room_and_a_swap()
     kept, full, stream = _search(world, None, monkeypatch)
     assert kept.stride == 1 and kept.recomputed == 0
-    state_bytes = 2 * world.num_agents * ModelConfig("small").resolved().lstm * 4  # the LSTM's (h, c), float32
+    # the LSTM's (h, c) and the 5 scores of a 2D agent (ModelPolicy.memory), float32
+    state_bytes = (2 * ModelConfig("small").resolved().lstm + 5) * world.num_agents * 4
     checkpointed, plan, stream_after = _search(world, 18 * state_bytes // stride + 1, monkeypatch)
     assert checkpointed.stride == stride
     assert checkpointed.recomputed > 0  # it did come back to configurations without their memory
