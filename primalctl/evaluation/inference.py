@@ -25,7 +25,7 @@ MAX_REFINE = 1_000_000
 MAX_SAMPLES = 64  # --lacam-samples: PIBT runs per successor at most
 GUIDE_MARGIN = 5  # --guide-margin: steps a guide path may exceed the agent's distance (docs/evaluation.md: why)
 SCORES = ("all", "contested")  # --score: which agents the network scores under a shield
-DEFAULT_SCORE = "all"
+DEFAULT_SCORE = "all"  # docs/evaluation.md: why
 
 
 @dataclass(frozen=True)

@@ -202,7 +202,8 @@ def model_policy(inference: Inference) -> BatchPolicy:
                                    heuristic=inference.heuristic, view=inference.view, acting=acting)
     if inference.shield == "none":
         return model
-    contested = inference.score == "contested" and not model.spec.pred_steps  # PRIMALc scores every agent
+    spec = model.observation  # PRIMALc's prediction phase needs every agent scored
+    contested = inference.score == "contested" and spec is not None and not spec.pred_steps
     ranker = DistanceGuided(model, guide_of(inference), contested=contested)
     name = model.name + (", contested agents scored" if contested else "")
     return named(shielded(ranker, inference, name), inference)

@@ -23,6 +23,9 @@ runner = CliRunner()
 EPISODES = ["--episodes", "2", "--seed", "7", "--max-steps", "64"]
 CELL_2D = ["--size", "10", "--density", "0.2", "--agents", "12", *EPISODES]
 CELL_3D = ["--dim", "3", "--size", "6", "--density", "0.1", "--agents", "8", *EPISODES]
+# agents far apart, the network scoring only those with company in view or an open first move (--score contested)
+CELL_SPARSE = ["--size", "32", "--density", "0.1", "--agents", "8", "--episodes", "2", "--seed", "7",
+               "--max-steps", "128"]
 
 # name: eval's options
 CASES = {
@@ -35,6 +38,7 @@ CASES = {
     # without guide paths, where the network's ranks decide more of the moves (with them, in worlds this small, the
     # guide's moves come first and the plans meet the default's)
     "2d-primalc": CELL_2D + ["--pred-step", "2", "--no-heuristic", "--guide-margin", "-1"],
+    "2d-sparse-contested": CELL_SPARSE + ["--score", "contested"],
     "3d-default": CELL_3D,
     "3d-primalc-pibt-shield": CELL_3D + ["--pred-step", "2", "--shield", "pibt", "--guide-margin", "-1"],
     "3d-unshielded": CELL_3D + ["--shield", "none"],
@@ -49,6 +53,7 @@ RECORDED: dict[str, tuple[list[tuple[bool, int, int]], str]] = {
     "2d-pibt-alone": ([(True, 11, 71), (True, 12, 79)], "2b9bd6325a8f8e99"),
     "2d-pibt-unguided": ([(True, 11, 71), (True, 12, 79)], "cdfd30b847e7353e"),  # as before the guide paths
     "2d-primalc": ([(True, 11, 71), (True, 12, 79)], "b61563512339f4a9"),
+    "2d-sparse-contested": ([(True, 33, 161), (True, 43, 217)], "8a0d4c5e6c71a8db"),  # --score all's too, recorded
     "3d-default": ([(True, 8, 45), (True, 13, 52)], "b2ce8c200d07b8fe"),
     "3d-primalc-pibt-shield": ([(True, 8, 45), (True, 13, 52)], "6866cba8c4b0c315"),
     "3d-unshielded": ([(True, 8, 46), (True, 13, 52)], "17994c4a7ff47909"),
