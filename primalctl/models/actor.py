@@ -57,6 +57,9 @@ class FeatureCache:
         ask = np.arange(n) if rows is None or fresh else rows  # nothing cached yet: encode everyone
         if fresh:
             changed = ask
+        elif rows is None:  # the whole team: compare in place, no copies of the views
+            changed = np.flatnonzero((view.reshape(n, -1) != self.view.reshape(n, -1)).any(1)
+                                     | (goal != self.goal).any(1))
         else:
             k = len(ask)
             changed = ask[(view[ask].reshape(k, -1) != self.view[ask].reshape(k, -1)).any(1)

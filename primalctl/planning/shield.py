@@ -238,23 +238,28 @@ def on_guide(env: MAPFEnv, keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return keys[at] == query, at
 
 
-def open_first_choice(env: MAPFEnv, keys: np.ndarray) -> np.ndarray:
+def open_first_choice(env: MAPFEnv, keys: np.ndarray, distances: np.ndarray | None = None) -> np.ndarray:
     """(N,) bool: the agents whose first choice under ``distance_first`` and ``guided`` a ranker's order decides:
     two moves or more are nearest their goal, and the agent stands on no cell of its guide path (``keys``). Every
-    other agent's first choice is the same whatever the ranker says."""
-    d = move_distances(env)
+    other agent's first choice is the same whatever the ranker says. ``distances``: ``move_distances(env)`` where
+    the caller has it."""
+    d = move_distances(env) if distances is None else distances
     best = d.min(axis=1, keepdims=True)
     tied = np.isfinite(best[:, 0]) & ((d == best).sum(axis=1) >= 2)
     return tied & ~on_guide(env, keys)[0]
 
 
-def distance_first(env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:
+def distance_first(env: MAPFEnv, preferences: np.ndarray, distances: np.ndarray | None = None) -> np.ndarray:
     """The same preferences re-ordered by the distance from each move's target cell to the agent's goal, nearest
     first; the given order decides among moves of equal distance (a policy breaking PIBT's ties), and moves into
     walls or cut-off cells come last. With the shield this keeps PIBT's progress rule: the agent of highest priority
-    always takes a step along a shortest path when one is free."""
+    always takes a step along a shortest path when one is free. ``distances``: ``move_distances(env)`` (every
+    action's) where the caller has it."""
     prefs = np.asarray(preferences, dtype=np.int64)
-    d = move_distances(env, np.maximum(prefs, 0))
+    if distances is None:
+        d = move_distances(env, np.maximum(prefs, 0))
+    else:
+        d = np.take_along_axis(distances, np.maximum(prefs, 0), axis=1)
     d[prefs < 0] = np.inf
     return np.take_along_axis(prefs, np.argsort(d, axis=1, kind="stable"), axis=1)
 

@@ -21,7 +21,15 @@ from primalctl.core.observation import ObservationSpec
 from primalctl.planning.base import BatchPolicy, RankingPolicy
 from primalctl.planning.lacam import LACAM_RESTART_NODES, SearchBudget, SearchResult, lacam, refine
 from primalctl.planning.rules import ProgressRule, progress_rule
-from primalctl.planning.shield import EpisodeGuide, PibtShield, distance_first, episode_seed, guided, open_first_choice
+from primalctl.planning.shield import (
+    EpisodeGuide,
+    PibtShield,
+    distance_first,
+    episode_seed,
+    guided,
+    move_distances,
+    open_first_choice,
+)
 
 
 class Shielded(BatchPolicy):
@@ -175,11 +183,11 @@ class DistanceGuided(RankingPolicy):
         self.guide = EpisodeGuide(guide_margin, seed)
         self.contested = contested and ranker.observes
 
-    def _focus(self, env: MAPFEnv) -> None:
+    def _focus(self, env: MAPFEnv, distances: np.ndarray | None = None) -> None:
         if self.contested:
             n = env.config.num_agents
             in_view = env.observer.view[:, 1].reshape(n, -1).any(axis=1)  # channel 1: the other agents
-            self.ranker.focus(in_view | open_first_choice(env, self.guide.paths(env)[0]))
+            self.ranker.focus(in_view | open_first_choice(env, self.guide.paths(env)[0], distances))
 
     @property
     def observation(self) -> ObservationSpec | None:
@@ -207,8 +215,10 @@ class DistanceGuided(RankingPolicy):
         self.guide.reset()
 
     def preferences(self, env: MAPFEnv, obs: dict, info: dict) -> np.ndarray:
-        self._focus(env)
-        return guided(env, distance_first(env, self.ranker.preferences(env, obs, info)), *self.guide.paths(env))
+        distances = move_distances(env)  # every action's, for the focus and the re-ordering alike
+        self._focus(env, distances)
+        ranks = distance_first(env, self.ranker.preferences(env, obs, info), distances)
+        return guided(env, ranks, *self.guide.paths(env))
 
 
 def guided_move(shield: PibtShield, env: MAPFEnv, preferences: np.ndarray) -> np.ndarray:
