@@ -142,9 +142,9 @@ class Inference:
         if self.policy == "pibt" and self.shield == "none":
             return ("--policy pibt is shortest-path preferences under the shield; without one it is --policy "
                      "shortest-path")
-        return self._guide_problem() or self._budget_problem(self._shield())
+        return self._shield_options_problem() or self._budget_problem(self._shield())
 
-    def _guide_problem(self) -> str | None:
+    def _shield_options_problem(self) -> str | None:
         if self.score is not None and self.score not in SCORES:
             return f"--score {self.score!r} is not one of {', '.join(SCORES)}"
         if self.score is not None and self._shield() == "none":
