@@ -25,15 +25,15 @@ def main() -> None:
     ap.add_argument("--plan", action="store_true", help="list the arms and the budget, run nothing")
     args = ap.parse_args()
     from primalctl.errors import PrimalError
-    from primalctl.study.config import arms, load_study
+    from primalctl.study.config import load_study
     from primalctl.study.report import write_report
-    from primalctl.study.runner import run_study
+    from primalctl.study.runner import run_study, training_order
 
     try:
         if args.jobs < 1:
             raise PrimalError(f"--jobs {args.jobs} must be at least 1")
         study = load_study(args.config)
-        todo = arms(study)
+        todo = training_order(study)
         steps = {p.dim: p.steps for p in study.dims}
         print(f"{len(todo)} training runs, {sum(steps[a.dim] for a in todo):,} agent-steps in all")
         if args.plan:

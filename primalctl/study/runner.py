@@ -137,7 +137,7 @@ def run_job(job: Job) -> None:
 def run_study(out: Path, study: StudyConfig, jobs: int = 1, on_done: Callable[[str], None] = print) -> None:
     """Train every arm, then evaluate each, ``jobs`` subprocesses at a time (one thread each)."""
     claim_folder(out, study)
-    todo = arms(study)
+    todo = training_order(study)
 
     def stage(make: Callable[[], list[Job]]) -> None:
         pending = [j for j in make() if not j.done.exists()]
@@ -148,6 +148,18 @@ def run_study(out: Path, study: StudyConfig, jobs: int = 1, on_done: Callable[[s
     stage(lambda: [train_job(out, study, a) for a in todo])
     stage(lambda: [eval_job(out, study, a, s, c) for a in evaluated(study) for s in study.shields
                    for c in _part(study, a.dim).cells])
+
+
+def training_order(study: StudyConfig) -> list[Arm]:
+    """The arms in the order they train: seed by seed (every dimension, pred_step and prediction mode at the
+    recipe's learning rate under the first seed, then under the second, ...), the learning-rate sweep last, so that
+    a study stopped part-way, as one that runs in legs is, holds whole seeds of the comparison rather than every
+    seed of a few arms."""
+    lr0 = {p.dim: base_config(p).lr for p in study.dims}
+    seed_rank = {s: k for k, s in enumerate(study.seeds)}
+    main = [a for a in arms(study) if a.lr == lr0[a.dim]]
+    sweep = [a for a in arms(study) if a.lr != lr0[a.dim]]
+    return sorted(main, key=lambda a: seed_rank[a.seed]) + sweep  # stable: dims and pred_steps keep their order
 
 
 def evaluated(study: StudyConfig) -> list[Arm]:

@@ -14,6 +14,7 @@ import yaml
 
 from primalctl.errors import ConfigError
 from primalctl.study.config import arms, load_study
+from primalctl.study.runner import training_order
 
 SCRIPT = Path(__file__).parents[2] / "benchmarks" / "comm_study.py"
 RECIPE = {"dim": 2, "workers": 2, "rollout": 8, "lr": 0.001, "il_prob": 1.0, "il_mode": "dagger",
@@ -60,6 +61,14 @@ def test_the_study_resumes_after_a_kill_without_training_a_finished_arm_again(tm
     text = (out / "claims.md").read_text()
     assert "Claim 1, pred_step 2: final imitation loss" in text and "Claim 2, pred_step 2" in text
     assert (out / "fig7-2d.png").stat().st_size > 0
+
+
+def test_a_study_trains_seed_by_seed_with_the_sweep_last(tmp_path):
+    study = load_study(tiny_study(tmp_path, seeds=[0, 1], lrs=[0.0003, 0.001, 0.003]))
+    order = [(a.seed, a.pred_step, a.lr) for a in training_order(study)]
+    assert order == [(0, 0, 0.001), (0, 2, 0.001), (1, 0, 0.001), (1, 2, 0.001),
+                     (0, 0, 0.0003), (0, 0, 0.003), (0, 2, 0.0003), (0, 2, 0.003)]
+    assert sorted(training_order(study), key=lambda a: a.name) == sorted(arms(study), key=lambda a: a.name)
 
 
 @pytest.mark.parametrize("changes, fragment", [
