@@ -2,6 +2,7 @@
 
     python benchmarks/comm_study.py --config benchmarks/comm_study/study.yaml --out OUT [--jobs 2]
     python benchmarks/comm_study.py --config ... --plan          # the arms and the budget, nothing run
+    python benchmarks/comm_study.py --config ... --out OUT --report   # what has finished so far (whole seeds)
 
 Trains every arm (a dimension, a pred_step, Boltzmann or greedy prediction, a learning rate, a seed) with
 `primalctl train --steps`, then evaluates each arm's checkpoint on fresh cells unshielded (PRIMAL's protocol) and
@@ -23,11 +24,13 @@ def main() -> None:
     ap.add_argument("--out", type=Path, help="the study's folder (resumed when it exists)")
     ap.add_argument("--jobs", type=int, default=1, help="runs at once, one thread each (2 on a 2-core machine)")
     ap.add_argument("--plan", action="store_true", help="list the arms and the budget, run nothing")
+    ap.add_argument("--report", action="store_true", help="report what has finished training so far (whole seeds; "
+                    "evaluates those arms first), beside a study that goes on training")
     args = ap.parse_args()
     from primalctl.errors import PrimalError
     from primalctl.study.config import load_study
     from primalctl.study.report import write_report
-    from primalctl.study.runner import run_study, training_order
+    from primalctl.study.runner import report_finished, run_study, training_order
 
     try:
         if args.jobs < 1:
@@ -42,8 +45,13 @@ def main() -> None:
             return
         if args.out is None:
             raise PrimalError("--out is needed to run the study (or give --plan)")
-        run_study(args.out, study, args.jobs)
-        for path in write_report(args.out, study):
+        if args.report:
+            part, runs = report_finished(args.out, study, args.jobs)
+            paths = write_report(args.out, part, partial_of=study if runs < len(todo) else None)
+        else:
+            run_study(args.out, study, args.jobs)
+            paths = write_report(args.out, study)
+        for path in paths:
             print(f"wrote {path}")
     except PrimalError as exc:
         sys.exit(f"error: {exc}")

@@ -229,11 +229,20 @@ def _greedy(study: StudyConfig, part, results: dict[str, ArmResult], lr0: float)
     return out
 
 
-def write_report(out: Path, study: StudyConfig) -> list[Path]:
+def write_report(out: Path, study: StudyConfig, partial_of: StudyConfig | None = None) -> list[Path]:
+    """study.csv, claims.md and the Fig. 7 plots of ``study``'s arms; ``partial_of``: the whole study, of which
+    ``study`` is the finished part (``runner.finished_part``), which claims.md then says first."""
     results = {a.name: arm_result(out, study, a) for a in arms(study)}
     write_csv(list(results.values()), out / "study.csv", study.shields)
     total = sum(r.hours for r in results.values())
-    lines = [*claims(out, study, results), f"Training: {len(results)} runs, {total:.2f} CPU hours in all "
+    head = []
+    if partial_of is not None:
+        left = len(arms(partial_of)) - len(results)
+        head = [f"**Partial**: the {len(results)} finished training runs of {len(arms(partial_of))} (dimensions "
+                f"{', '.join(f'{p.dim}D' for p in study.dims)}, seeds {list(study.seeds)}"
+                + ("" if study.lrs else ", no learning-rate sweep yet") + f"); {left} runs still to train.", ""]
+    body = claims(out, study, results)
+    lines = [*body[:1], "", *head, *body[2:], f"Training: {len(results)} runs, {total:.2f} CPU hours in all "
              f"(one thread each); every job's wall time: {out / 'logs' / TIMES_FILE}, "
              f"{job_hours(out):.2f} hours in all, evaluation included."]
     (out / "claims.md").write_text("\n".join(lines) + "\n")

@@ -12,7 +12,7 @@ import sys
 import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import yaml
@@ -148,6 +148,45 @@ def run_study(out: Path, study: StudyConfig, jobs: int = 1, on_done: Callable[[s
     stage(lambda: [train_job(out, study, a) for a in todo])
     stage(lambda: [eval_job(out, study, a, s, c) for a in evaluated(study) for s in study.shields
                    for c in _part(study, a.dim).cells])
+
+
+def finished_part(out: Path, study: StudyConfig) -> StudyConfig:
+    """The part of ``study`` whose training has finished in ``out``, as a study of its own: the longest prefix of its
+    seeds for which every arm at the recipe's learning rate has trained, in each dimension that has finished its
+    first seed (the others left out), and the learning-rate sweep only where all of it has. What a report of a study
+    still running in legs can answer (``training_order`` finishes whole seeds first)."""
+    lr0 = {p.dim: base_config(p).lr for p in study.dims}
+    done = {a.name for a in arms(study) if (out / "runs" / a.name / "done").exists()}
+
+    def complete(dim: int, seed: int) -> bool:
+        return all(a.name in done for a in arms(study) if a.dim == dim and a.lr == lr0[dim] and a.seed == seed)
+
+    dims = tuple(p for p in study.dims if complete(p.dim, study.seeds[0]))
+    if not dims:
+        raise StudyError(f"{out}: no dimension has finished training its first seed ({study.seeds[0]}) yet; rerun "
+                         "the study to train on, and report once it has")
+    seeds = []
+    for seed in study.seeds:
+        if not all(complete(p.dim, seed) for p in dims):
+            break
+        seeds.append(seed)
+    sweep_done = set(study.sweep_seeds) <= set(seeds) and all(
+        a.name in done for a in arms(study) if a.dim in {p.dim for p in dims} and a.lr != lr0[a.dim])
+    return replace(study, dims=dims, seeds=tuple(seeds), lrs=study.lrs if sweep_done else ())
+
+
+def report_finished(out: Path, study: StudyConfig, jobs: int = 1,
+                    on_done: Callable[[str], None] = print) -> tuple[StudyConfig, int]:
+    """Evaluate the arms of the study's finished part (``finished_part``) and return that part and the number of
+    training runs it holds; training goes on untouched (a study still training may run beside it)."""
+    claim_folder(out, study)
+    part = finished_part(out, study)
+    pending = [j for j in (eval_job(out, part, a, s, c) for a in evaluated(part) for s in part.shields
+                           for c in _part(part, a.dim).cells) if not j.done.exists()]
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        for job, _ in zip(pending, pool.map(run_job, pending), strict=True):
+            on_done(f"done: {job.name}")
+    return part, len(arms(part))
 
 
 def training_order(study: StudyConfig) -> list[Arm]:

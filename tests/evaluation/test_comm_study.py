@@ -104,3 +104,43 @@ def test_a_folder_holding_another_study_is_refused(tmp_path):
         claim_folder(out, load_study(tiny_study(tmp_path, seeds=[0, 1])))  # another evaluation is fine, not this
     with pytest.raises(StudyError, match="holds a study trained with another configuration"):
         claim_folder(out, load_study(tiny_study(tmp_path, part={"steps": 300})))
+
+
+def test_finished_part_holds_whole_seeds_and_the_sweep_only_once_it_is_all_trained(tmp_path):
+    from primalctl.study.runner import StudyError, finished_part
+
+    study = load_study(tiny_study(tmp_path, seeds=[0, 1], lrs=[0.0003, 0.001, 0.003]))
+    out = tmp_path / "out"
+    with pytest.raises(StudyError, match="no dimension has finished training its first seed"):
+        finished_part(out, study)
+    order = training_order(study)
+    for arm in order[:3]:  # seed 0 whole, seed 1 half-way
+        (out / "runs" / arm.name).mkdir(parents=True)
+        (out / "runs" / arm.name / "done").write_text("{}")
+    part = finished_part(out, study)
+    assert part.seeds == (0,) and part.lrs == () and [a.name for a in arms(part)] == [a.name for a in order[:2]]
+    for arm in order[3:]:
+        (out / "runs" / arm.name).mkdir(parents=True)
+        (out / "runs" / arm.name / "done").write_text("{}")
+    assert finished_part(out, study) == study
+
+
+def test_a_partial_report_evaluates_and_reports_the_finished_seed(tmp_path):
+    from primalctl.study.runner import run_job, train_job
+
+    config, out = tiny_study(tmp_path, seeds=[0, 1]), tmp_path / "out"
+    study = load_study(config)
+    res = subprocess.run([sys.executable, str(SCRIPT), "--config", str(config), "--out", str(out), "--report"],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode != 0 and res.stderr.strip().count("\n") == 0 and "first seed (0)" in res.stderr
+    for arm in training_order(study)[:2]:
+        run_job(train_job(out, study, arm))
+    res = subprocess.run([sys.executable, str(SCRIPT), "--config", str(config), "--out", str(out), "--report"],
+                         capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    rows = list(csv.DictReader(open(out / "study.csv")))
+    assert [(r["pred_step"], r["seed"]) for r in rows] == [("0", "0"), ("2", "0")]
+    assert all(r["success_none"] != "nan" for r in rows)
+    text = (out / "claims.md").read_text()
+    assert "**Partial**: the 2 finished training runs of 4" in text and "2 runs still to train" in text
+    assert not any((out / "runs" / a.name / "done").exists() for a in training_order(study)[2:])
