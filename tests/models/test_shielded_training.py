@@ -233,7 +233,8 @@ def test_set_labels_are_taken_before_the_step_and_train(tmp_path):
         rollout.teaching_set, MAPFEnv.step = real_set, real_step
     assert seen and seen.keys() == stepped.keys()
     for key, cells in seen.items():
-        assert len(cells) == len(stepped[key]) and all(np.array_equal(a, b) for a, b in zip(cells, stepped[key], strict=True))
+        assert len(cells) == len(stepped[key])
+        assert all(np.array_equal(a, b) for a, b in zip(cells, stepped[key], strict=True))
     assert all(len(s.ranks) == len(s) for s in segs)
     for seg in segs:
         for labels, ranks in zip(seg.actions, seg.ranks, strict=True):
