@@ -9,7 +9,7 @@ valid-action loss (binary cross-entropy between sigmoid(policy logits) and the v
 actions as in eq. 8; eq. 10) and
 the blocking loss (eq. 9). Imitation steps: cross-entropy on the expert's action (optionally focal), or with
 ``il_loss: listwise`` the Plackett-Luce likelihood of a ranking led by it (``listwise_nll``), or with ``il_loss:
-set`` the likelihood of the set of moves as good as it locally (``set_nll``).
+set`` the cross-entropy on the likeliest of the moves as good as it locally (``set_nll``).
 Means over real steps.
 """
 
@@ -106,12 +106,15 @@ def _focus(logp: torch.Tensor, gamma: float) -> torch.Tensor | float:
 
 
 def set_nll(logits: torch.Tensor, ranks: torch.Tensor) -> torch.Tensor:
-    """(B,) -log of the probability the softmax of ``logits`` gives the set of actions each row of ``ranks`` names
-    (B, A: members, then -1; ``rollout.teaching_set``): the likelihood of "one of these", indifferent to which;
-    a row without any member costs 0."""
+    """(B,) -log of the probability of the most probable of the actions each row of ``ranks`` names (B, A:
+    members, then -1; ``rollout.teaching_set``): multiple-choice learning's winner-take-all loss (Guzman-Rivera,
+    Batra and Kohli, NeurIPS 2012), which trains the member the network already prefers and leaves the others
+    alone, so that its probability gathers on one member and a greedy policy's argmax falls inside the set. (The
+    likelihood of the whole set, -log of the members' summed probability, is satisfied by a mass spread over three
+    members below a wait's, which the argmax then picks.) A row without any member costs 0."""
     member = (F.one_hot(ranks.clamp(min=0), logits.shape[1]).bool() & (ranks >= 0)[..., None]).any(1)
-    inside = torch.logsumexp(logits.masked_fill(~member, float("-inf")), dim=1)
-    return torch.where(member.any(1), torch.logsumexp(logits, dim=1) - inside, torch.zeros_like(inside))
+    best = logits.masked_fill(~member, float("-inf")).amax(dim=1)
+    return torch.where(member.any(1), torch.logsumexp(logits, dim=1) - best, torch.zeros_like(best))
 
 
 def listwise_nll(logits: torch.Tensor, ranks: torch.Tensor) -> torch.Tensor:

@@ -200,12 +200,20 @@ def test_teaching_set_holds_the_label_and_the_free_moves_as_near_as_it():
     assert list(taught[0][taught[0] >= 0]) == [up]
 
 
-def test_set_nll_is_minus_the_log_of_the_sets_probability():
-    logits = torch.tensor([[0.0, 1.0, 2.0, 0.5, -1.0], [0.3, 0.0, 0.0, 0.0, 0.0]], dtype=torch.float64)
-    ranks = torch.tensor([[2, 0, -1, -1, -1], [-1, -1, -1, -1, -1]])
-    p = torch.softmax(logits[0], 0)
+def test_set_nll_is_the_cross_entropy_of_the_sets_likeliest_member():
+    logits = torch.tensor([[0.0, 1.0, 2.0, 0.5, -1.0], [0.3, 0.0, 0.0, 0.0, 0.0], [0.0, 1.0, 2.0, 0.5, -1.0]],
+                          dtype=torch.float64, requires_grad=True)
+    ranks = torch.tensor([[0, 2, -1, -1, -1], [-1, -1, -1, -1, -1], [0, 3, 4, -1, -1]])
+    p = torch.softmax(logits.detach(), 1)
     got = set_nll(logits, ranks)
-    assert abs(got[0].item() + np.log((p[2] + p[0]).item())) < 1e-12 and got[1] == 0
+    assert abs(got[0].item() + np.log(p[0, 2].item())) < 1e-12 and got[1] == 0  # the label (0) is not the likeliest
+    assert abs(got[2].item() + np.log(p[2, 3].item())) < 1e-12
+    got.sum().backward()
+    assert logits.grad[0, 2] < 0 and logits.grad[0, 0] > 0  # only the likeliest member is pulled up
+    # spread over three members below a wait, the whole set's likelihood is content; this loss is not
+    spread = torch.tensor([[1.1, 1.0, 1.0, 1.0, -9.0]], dtype=torch.float64)
+    three = torch.tensor([[1, 2, 3, -1, -1]])
+    assert set_nll(spread, three).item() > 1.0 > -np.log(torch.softmax(spread, 1)[0, 1:4].sum().item())
 
 
 def test_set_labels_are_taken_before_the_step_and_train(tmp_path):
