@@ -202,8 +202,7 @@ def model_policy(inference: Inference) -> BatchPolicy:
                                    heuristic=inference.heuristic, view=inference.view, acting=acting)
     if inference.shield == "none":
         return model
-    spec = model.observation  # PRIMALc's prediction phase needs every agent scored
-    contested = inference.score == "contested" and spec is not None and not spec.pred_steps
+    contested = inference.score == "contested" and model.can_focus  # PRIMALc's prediction phase scores everyone
     ranker = DistanceGuided(model, guide_of(inference), contested=contested)
     name = model.name + (", contested agents scored" if contested else "")
     return named(shielded(ranker, inference, name), inference)

@@ -89,6 +89,12 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
         ranks = rank_actions(logits.float(), not self.sample, self.actor.generator, self.temperature)
         return ranks.cpu().numpy()
 
+    @property
+    def can_focus(self) -> bool:
+        """Whether ``focus`` can restrict the scoring: not for a network with prediction maps, whose prediction
+        phase needs every agent's state."""
+        return not self.spec.pred_steps
+
     def focus(self, agents: np.ndarray) -> None:
         """Score only ``agents`` (N,) bool at the next ``preferences`` or ``remember``: the network encodes and
         steps their observations alone, and every other agent keeps its last scores and its recurrent state
@@ -100,7 +106,7 @@ class ModelPolicy(RankingPolicy, BatchPolicy):
         """One step of the network from where ``env``'s agents stand (the agents of the last ``focus``, or all):
         the recurrent state advanced, and (N, A) every agent's scores after it."""
         focus, self._focus = self._focus, None
-        rows = None if focus is None or self.spec.pred_steps else np.flatnonzero(focus)
+        rows = None if focus is None or not self.can_focus else np.flatnonzero(focus)
         if rows is None or len(rows) == env.config.num_agents:
             _, _, _, out = self.actor.forward([env], self.state)
             self.state, self.logits = out.state, out.logits
