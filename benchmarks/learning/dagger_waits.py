@@ -7,8 +7,6 @@ no plan), and prints how often the label and the model's own choice are "stay", 
 the label stays and the model moves, the label moves and the model stays, or both move elsewhere. A model that
 stays more often than its labels do, greedily, is what imitation of a crowd's ambiguous "who yields" labels makes
 of a decentralised policy: it learns how often the expert yields and its argmax turns that into always.
-It also counts the labels that ``il_loss: set`` would teach as a set of more than one move (equally near
-alternatives, ``rollout.teaching_set``) and how often the model stays there.
 Usage: python benchmarks/learning/dagger_waits.py RECIPE.yaml CHECKPOINT [EPISODES] [STEPS]
 (EPISODES worlds, default 8, each rolled out for at most STEPS steps, default 64; seed 2024).
 """
@@ -22,7 +20,7 @@ from primalctl.config import load_yaml
 from primalctl.core.env import MAPFEnv
 from primalctl.models.config import TrainConfig
 from primalctl.models.policy import load_policy
-from primalctl.models.rollout import ExpertLabeller, teaching_set
+from primalctl.models.rollout import ExpertLabeller
 from primalctl.models.worlds import WorldSource
 
 
@@ -32,8 +30,7 @@ def main(recipe: str, checkpoint: str, episodes: int, steps: int) -> None:
     policy = load_policy(checkpoint, dim=cfg.dim, pred_step=cfg.pred_step, device="cpu")
     source, rng = WorldSource(cfg), np.random.default_rng(2024)
     counts = dict.fromkeys(("steps", "label_stay", "model_stay", "agree", "label_stays_model_moves",
-                            "label_moves_model_stays", "both_move_elsewhere", "set_of_more",
-                            "set_of_more_stays"), 0)
+                            "label_moves_model_stays", "both_move_elsewhere"), 0)
     solved = 0
     for _ in range(episodes):
         world = source.world(rng)
@@ -47,11 +44,7 @@ def main(recipe: str, checkpoint: str, episodes: int, steps: int) -> None:
             label = labeller.label(env, valid)
             if label is None:
                 break
-            members = teaching_set(env, label, valid) >= 0  # il_loss: set's taught moves, in ranks' layout
-            more = members.sum(axis=1) > 1
             action = policy.act(env)  # greedy over every action (PRIMAL's protocol; the environment refuses)
-            counts["set_of_more"] += int(more.sum())
-            counts["set_of_more_stays"] += int((more & (action == 0)).sum())
             counts["steps"] += len(label)
             counts["label_stay"] += int((label == 0).sum())
             counts["model_stay"] += int((action == 0).sum())
@@ -71,8 +64,6 @@ def main(recipe: str, checkpoint: str, episodes: int, steps: int) -> None:
     print(f"  where they differ: label stays, model moves {counts['label_stays_model_moves'] / n:.1%}; label moves, "
           f"model stays {counts['label_moves_model_stays'] / n:.1%}; both move, elsewhere "
           f"{counts['both_move_elsewhere'] / n:.1%}")
-    print(f"  il_loss: set: the label has equally near alternatives in {counts['set_of_more'] / n:.1%} of agent-steps; "
-          f"the model stays in {counts['set_of_more_stays'] / max(1, counts['set_of_more']):.1%} of those")
 
 
 if __name__ == "__main__":

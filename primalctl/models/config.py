@@ -232,11 +232,8 @@ class TrainConfig:
     # out. The shield uses the whole order, not only the first choice. "listwise_distance": the same likelihood of
     # the order the shield acts on: the moves by that distance, nearest first, the expert's move first among those
     # as near as its own (the shield re-orders the network's ranks distance first, so only that choice is the
-    # network's). "set": cross-entropy on the likeliest move of a set (multiple-choice learning's winner-take-all
-    # loss): the expert's move and every other valid move into a cell as near the goal, which no other agent's
-    # label enters (rollout.teaching_set): where the expert picks one of several equally short ways on what the
-    # view does not show, the network gathers its probability on one of them instead of splitting it
-    il_loss: Literal["ce", "listwise", "listwise_distance", "set"] = "ce"
+    # network's)
+    il_loss: Literal["ce", "listwise", "listwise_distance"] = "ce"
     # focusing exponent of the imitation loss (focal loss, Lin et al. 2017): -(1 - p)^gamma log p, with p the
     # probability of the expert's action. 0 is plain cross-entropy (PRIMAL); larger values weigh the labels
     # the network still gets wrong (rare "give way" moves) above the many it already predicts

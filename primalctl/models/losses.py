@@ -8,8 +8,7 @@ invalid actions and collapses the policy). Every step: the
 valid-action loss (binary cross-entropy between sigmoid(policy logits) and the valid mask, summed over the
 actions as in eq. 8; eq. 10) and
 the blocking loss (eq. 9). Imitation steps: cross-entropy on the expert's action (optionally focal), or with
-``il_loss: listwise`` the Plackett-Luce likelihood of a ranking led by it (``listwise_nll``), or with ``il_loss:
-set`` the cross-entropy on the likeliest of the moves as good as it locally (``set_nll``).
+``il_loss: listwise`` the Plackett-Luce likelihood of a ranking led by it (``listwise_nll``).
 Means over real steps.
 """
 
@@ -105,18 +104,6 @@ def _focus(logp: torch.Tensor, gamma: float) -> torch.Tensor | float:
     return 1.0 if gamma == 0 else (1.0 - logp.exp()).clamp(min=0.0) ** gamma
 
 
-def set_nll(logits: torch.Tensor, ranks: torch.Tensor) -> torch.Tensor:
-    """(B,) -log of the probability of the most probable of the actions each row of ``ranks`` names (B, A:
-    members, then -1; ``rollout.teaching_set``): multiple-choice learning's winner-take-all loss (Guzman-Rivera,
-    Batra and Kohli, NeurIPS 2012), which trains the member the network already prefers and leaves the others
-    alone, so that its probability gathers on one member and a greedy policy's argmax falls inside the set. (The
-    likelihood of the whole set, -log of the members' summed probability, is satisfied by a mass spread over three
-    members below a wait's, which the argmax then picks.) A row without any member costs 0."""
-    member = (F.one_hot(ranks.clamp(min=0), logits.shape[1]).bool() & (ranks >= 0)[..., None]).any(1)
-    best = logits.masked_fill(~member, float("-inf")).amax(dim=1)
-    return torch.where(member.any(1), torch.logsumexp(logits, dim=1) - best, torch.zeros_like(best))
-
-
 def listwise_nll(logits: torch.Tensor, ranks: torch.Tensor) -> torch.Tensor:
     """(B,) the negative log-likelihood of each row's ranking ``ranks`` (B, A: actions best first, -1 after the
     last) under the Plackett-Luce model of ``logits`` (ListMLE): the sum over positions k of -log softmax over
@@ -171,8 +158,7 @@ def compute_losses(model: torch.nn.Module, batch: Batch, cfg: TrainConfig,
             out.logits, batch.valid.flatten(0, 1), reduction="none").sum(1), mask),
         "blocking": _mean(F.binary_cross_entropy_with_logits(
             out.blocking, batch.blocking.flatten(), reduction="none"), mask),
-        "imitation": (_mean((set_nll if cfg.il_loss == "set" else listwise_nll)(
-                          out.logits.float(), batch.ranks.flatten(0, 1)), il)
+        "imitation": (_mean(listwise_nll(out.logits.float(), batch.ranks.flatten(0, 1)), il)
                       if cfg.il_loss != "ce" and batch.ranks is not None
                       else _mean(-logp_il * _focus(logp_il, cfg.il_focal_gamma), il)),
     }

@@ -141,28 +141,6 @@ class ExpertLabeller:
         return replace_invalid(actions, valid.astype(bool))[0]
 
 
-def teaching_set(env: MAPFEnv, labels: np.ndarray, valid: np.ndarray) -> np.ndarray:
-    """(N, A) the moves ``il_loss: set`` teaches for the state ``env`` is in (before its step), in the ranks' layout
-    (members first, the label first of them, then -1): each agent's label and every other valid move (``valid``:
-    (N, A)) whose target cell is exactly as near its goal as the label's, into a cell no other agent's label
-    enters. Where the expert's choice among such moves depends on what lies beyond the view (which of two equally
-    short ways, which side of a parked agent to pass), a decentralised policy cannot see it: cross-entropy on one
-    of them splits the mass between them and the argmax may go to a move outside them (waiting), where the set's
-    likelihood lets the network put it on any one of them."""
-    d = move_distances(env)
-    n, a = d.shape
-    rows = np.arange(n)
-    targets = env.occ.cells[:, None] + env.grid.action_offsets()[None, :]
-    entered = np.bincount(targets[rows, labels], minlength=env.grid.volume)
-    by_other = entered[targets] - (targets == targets[rows, labels][:, None])
-    member = (d == d[rows, labels][:, None]) & valid.astype(bool) & (by_other == 0)
-    member[rows, labels] = True
-    key = np.where(member, np.arange(a)[None, :], a + np.arange(a)[None, :])  # members first, in action order
-    key[rows, labels] = -1  # the label first
-    order = np.argsort(key, axis=1, kind="stable")
-    return np.where(np.take_along_axis(member, order, axis=1), order, -1)
-
-
 def teaching_ranks(env: MAPFEnv, labels: np.ndarray, within_distance: bool = False) -> np.ndarray:
     """(N, A) the ranking ``il_loss: listwise`` teaches for the state ``env`` is in (before its step): each agent's
     label first, then its other moves by the distance of their target cell to its goal, nearest first (ties by
@@ -323,8 +301,7 @@ class Collector:
             taught = np.asarray(actions if label is None else label, dtype=np.int64)
             ranks = None
             if self.cfg.il_loss != "ce" and slot.imitation:  # of the state the labels are for, before the step
-                ranks = (teaching_set(slot.env, taught, step.valid[lo:hi]) if self.cfg.il_loss == "set"
-                         else teaching_ranks(slot.env, taught, self.cfg.il_loss == "listwise_distance"))
+                ranks = teaching_ranks(slot.env, taught, self.cfg.il_loss == "listwise_distance")
             _, _, term, trunc, info = slot.env.step(actions)
             seg = open_seg[i]
             seg.view.append(step.view[lo:hi])

@@ -11,8 +11,8 @@ from primalctl.config import load_config
 from primalctl.core.env import MAPFEnv
 from primalctl.errors import ConfigError
 from primalctl.models.config import TrainConfig
-from primalctl.models.losses import listwise_nll, make_batch, set_nll
-from primalctl.models.rollout import teaching_ranks, teaching_set
+from primalctl.models.losses import listwise_nll, make_batch
+from primalctl.models.rollout import teaching_ranks
 from primalctl.models.trainer import Trainer
 from primalctl.planning.shield import distance_first, move_distances
 
@@ -172,73 +172,29 @@ def test_dagger_greedy_over_all_needs_greedy_unshielded_dagger():
         tiny(il_mode="dagger", dagger_greedy=1.0, dagger_shield="pibt", dagger_greedy_over="all")
 
 
-def test_teaching_set_holds_the_label_and_the_free_moves_as_near_as_it():
-    from primalctl.core.world import World
-
-    # 5x5 empty; agent 0 at (2, 2) with its goal at (0, 0): up and left are both one nearer
-    world = World(obstacles=np.zeros((5, 5), bool), starts=np.array([[2, 2], [4, 4]]),
-                  goals=np.array([[0, 0], [4, 3]]))
-    env = MAPFEnv(world=world, copy_obs=False)
-    env.reset()
-    d = move_distances(env)
-    valid = env.observer.valid
-    up = next(a for a in range(1, 5) if d[0, a] < d[0, 0] and env.grid.action_offsets()[a] < -1)
-    left = next(a for a in range(1, 5) if d[0, a] < d[0, 0] and a != up)
-    taught = teaching_set(env, np.array([up, 0]), valid)
-    assert list(taught[0][taught[0] >= 0]) == [up, left] and list(taught[1][taught[1] >= 0]) == [0]
-    assert list(teaching_set(env, np.array([left, 0]), valid)[0][:2]) == [left, up]  # the label first
-    away = [a for a in range(1, 5) if d[0, a] > d[0, 0]]
-    assert set(teaching_set(env, np.array([away[0], 0]), valid)[0]) - {-1} == set(away)
-    # a cell another agent's label enters is no alternative: agent 1 moved to the left of agent 0 first
-    world2 = World(obstacles=np.zeros((5, 5), bool), starts=np.array([[2, 2], [3, 1]]),
-                   goals=np.array([[0, 0], [4, 4]]))
-    env2 = MAPFEnv(world=world2, copy_obs=False)
-    env2.reset()
-    into = next(a for a in range(1, 5) if env2.occ.cells[1] + env2.grid.action_offsets()[a]
-                == env2.occ.cells[0] + env2.grid.action_offsets()[left])
-    taught = teaching_set(env2, np.array([up, into]), env2.observer.valid)
-    assert list(taught[0][taught[0] >= 0]) == [up]
-
-
-def test_set_nll_is_the_cross_entropy_of_the_sets_likeliest_member():
-    logits = torch.tensor([[0.0, 1.0, 2.0, 0.5, -1.0], [0.3, 0.0, 0.0, 0.0, 0.0], [0.0, 1.0, 2.0, 0.5, -1.0]],
-                          dtype=torch.float64, requires_grad=True)
-    ranks = torch.tensor([[0, 2, -1, -1, -1], [-1, -1, -1, -1, -1], [0, 3, 4, -1, -1]])
-    p = torch.softmax(logits.detach(), 1)
-    got = set_nll(logits, ranks)
-    assert abs(got[0].item() + np.log(p[0, 2].item())) < 1e-12 and got[1] == 0  # the label (0) is not the likeliest
-    assert abs(got[2].item() + np.log(p[2, 3].item())) < 1e-12
-    got.sum().backward()
-    assert logits.grad[0, 2] < 0 and logits.grad[0, 0] > 0  # only the likeliest member is pulled up
-    # spread over three members below a wait, the whole set's likelihood is content; this loss is not
-    spread = torch.tensor([[1.1, 1.0, 1.0, 1.0, -9.0]], dtype=torch.float64)
-    three = torch.tensor([[1, 2, 3, -1, -1]])
-    assert set_nll(spread, three).item() > 1.0 > -np.log(torch.softmax(spread, 1)[0, 1:4].sum().item())
-
-
-def test_set_labels_are_taken_before_the_step_and_train(tmp_path):
-    """The taught sets (and rankings) describe the state the labels are for: the collector builds them before the
-    environment steps."""
+def test_taught_rankings_are_taken_before_the_step(tmp_path):
+    """The taught rankings describe the state the labels are for: the collector builds them before the environment
+    steps."""
     from primalctl.models import rollout
 
-    cfg = tiny(il_mode="dagger", il_prob=1.0, il_loss="set", dagger_greedy=1.0)
+    cfg = tiny(il_mode="dagger", il_prob=1.0, il_loss="listwise", dagger_greedy=1.0)
     tr = Trainer(cfg, tmp_path / "run", device="cpu")
     seen, stepped = {}, {}
-    real_set, real_step = rollout.teaching_set, MAPFEnv.step
+    real_ranks, real_step = rollout.teaching_ranks, MAPFEnv.step
 
-    def recording_set(env, labels, valid):
+    def recording_ranks(env, labels, within_distance=False):
         seen.setdefault(id(env), []).append(env.occ.cells.copy())
-        return real_set(env, labels, valid)
+        return real_ranks(env, labels, within_distance)
 
     def recording_step(env, actions):
         stepped.setdefault(id(env), []).append(env.occ.cells.copy())
         return real_step(env, actions)
 
-    rollout.teaching_set, MAPFEnv.step = recording_set, recording_step
+    rollout.teaching_ranks, MAPFEnv.step = recording_ranks, recording_step
     try:
         segs, _ = tr.collector.collect()
     finally:
-        rollout.teaching_set, MAPFEnv.step = real_set, real_step
+        rollout.teaching_ranks, MAPFEnv.step = real_ranks, real_step
     assert seen and seen.keys() == stepped.keys()
     for key, cells in seen.items():
         assert len(cells) == len(stepped[key])
@@ -247,5 +203,3 @@ def test_set_labels_are_taken_before_the_step_and_train(tmp_path):
     for seg in segs:
         for labels, ranks in zip(seg.actions, seg.ranks, strict=True):
             assert (ranks[:, 0] == labels).all()
-    row = tr.update()
-    assert np.isfinite(row["loss_imitation"]) and row["loss_imitation"] >= 0
