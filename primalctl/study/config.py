@@ -139,6 +139,11 @@ def arms(study: StudyConfig) -> list[Arm]:
     return out
 
 
+def in_sweep(study: StudyConfig, arm: Arm) -> bool:
+    """Whether ``arm`` belongs to the learning-rate sweep: its rate is not its dimension's recipe's."""
+    return arm.lr != base_config(next(p for p in study.dims if p.dim == arm.dim)).lr
+
+
 def arm_config(part: StudyDim, arm: Arm) -> TrainConfig:
     return replace(base_config(part), pred_step=arm.pred_step, prediction=arm.prediction, lr=arm.lr, seed=arm.seed)
 

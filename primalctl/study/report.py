@@ -156,9 +156,11 @@ def _fmt(x: tuple[float, float], scale: float = 1.0, digits: int = 3) -> str:
     return f"{m * scale:.{digits}f}" + (f" ± {s * scale:.{digits}f}" if s == s else "")
 
 
-def claims(out: Path, study: StudyConfig, results: dict[str, ArmResult]) -> list[str]:
-    """The paper's claims, one section per dimension, with the numbers behind each verdict."""
-    lines = ["# Does communication help? The study's answers", "",
+def claims(out: Path, study: StudyConfig, results: dict[str, ArmResult],
+           preface: tuple[str, ...] = ()) -> list[str]:
+    """The paper's claims, one section per dimension, with the numbers behind each verdict; ``preface``: lines put
+    under the title."""
+    lines = ["# Does communication help? The study's answers", "", *preface,
              f"Means ± one standard error over seeds {list(study.seeds)}; a difference is called one only beyond "
              "two standard errors. Converged: the smoothed imitation loss first within "
              f"{CONVERGED_WITHIN:.0%} of its final level (the mean of the last {FINAL_SHARE:.0%} of updates). "
@@ -235,14 +237,13 @@ def write_report(out: Path, study: StudyConfig, partial_of: StudyConfig | None =
     results = {a.name: arm_result(out, study, a) for a in arms(study)}
     write_csv(list(results.values()), out / "study.csv", study.shields)
     total = sum(r.hours for r in results.values())
-    head = []
+    head: tuple[str, ...] = ()
     if partial_of is not None:
         left = len(arms(partial_of)) - len(results)
-        head = [f"**Partial**: the {len(results)} finished training runs of {len(arms(partial_of))} (dimensions "
+        head = (f"**Partial**: the {len(results)} finished training runs of {len(arms(partial_of))} (dimensions "
                 f"{', '.join(f'{p.dim}D' for p in study.dims)}, seeds {list(study.seeds)}"
-                + ("" if study.lrs else ", no learning-rate sweep yet") + f"); {left} runs still to train.", ""]
-    body = claims(out, study, results)
-    lines = [*body[:1], "", *head, *body[2:], f"Training: {len(results)} runs, {total:.2f} CPU hours in all "
+                + ("" if study.lrs else ", no learning-rate sweep yet") + f"); {left} runs still to train.", "")
+    lines = [*claims(out, study, results, head), f"Training: {len(results)} runs, {total:.2f} CPU hours in all "
              f"(one thread each); every job's wall time: {out / 'logs' / TIMES_FILE}, "
              f"{job_hours(out):.2f} hours in all, evaluation included."]
     (out / "claims.md").write_text("\n".join(lines) + "\n")

@@ -19,7 +19,7 @@ import yaml
 
 from primalctl.config import to_dict
 from primalctl.errors import PrimalError
-from primalctl.study.config import Arm, StudyConfig, StudyDim, arm_config, arms, base_config, canonical, parse_cell
+from primalctl.study.config import Arm, StudyConfig, StudyDim, arm_config, arms, canonical, in_sweep, parse_cell
 
 
 class StudyError(PrimalError):
@@ -137,17 +137,22 @@ def run_job(job: Job) -> None:
 def run_study(out: Path, study: StudyConfig, jobs: int = 1, on_done: Callable[[str], None] = print) -> None:
     """Train every arm, then evaluate each, ``jobs`` subprocesses at a time (one thread each)."""
     claim_folder(out, study)
-    todo = training_order(study)
+    run_jobs([train_job(out, study, a) for a in training_order(study)], jobs, on_done)
+    run_jobs(eval_jobs(out, study), jobs, on_done)
 
-    def stage(make: Callable[[], list[Job]]) -> None:
-        pending = [j for j in make() if not j.done.exists()]
-        with ThreadPoolExecutor(max_workers=jobs) as pool:
-            for job, _ in zip(pending, pool.map(run_job, pending), strict=True):
-                on_done(f"done: {job.name}")
 
-    stage(lambda: [train_job(out, study, a) for a in todo])
-    stage(lambda: [eval_job(out, study, a, s, c) for a in evaluated(study) for s in study.shields
-                   for c in _part(study, a.dim).cells])
+def eval_jobs(out: Path, study: StudyConfig) -> list[Job]:
+    """Every evaluation of ``study``: each evaluated arm on each cell of its dimension under each shield."""
+    return [eval_job(out, study, a, s, c) for a in evaluated(study) for s in study.shields
+            for c in _part(study, a.dim).cells]
+
+
+def run_jobs(todo: list[Job], at_once: int, on_done: Callable[[str], None]) -> None:
+    """The jobs of ``todo`` not finished yet, ``at_once`` subprocesses at a time."""
+    pending = [j for j in todo if not j.done.exists()]
+    with ThreadPoolExecutor(max_workers=at_once) as pool:
+        for job, _ in zip(pending, pool.map(run_job, pending), strict=True):
+            on_done(f"done: {job.name}")
 
 
 def finished_part(out: Path, study: StudyConfig) -> StudyConfig:
@@ -155,11 +160,10 @@ def finished_part(out: Path, study: StudyConfig) -> StudyConfig:
     seeds for which every arm at the recipe's learning rate has trained, in each dimension that has finished its
     first seed (the others left out), and the learning-rate sweep only where all of it has. What a report of a study
     still running in legs can answer (``training_order`` finishes whole seeds first)."""
-    lr0 = {p.dim: base_config(p).lr for p in study.dims}
     done = {a.name for a in arms(study) if (out / "runs" / a.name / "done").exists()}
 
     def complete(dim: int, seed: int) -> bool:
-        return all(a.name in done for a in arms(study) if a.dim == dim and a.lr == lr0[dim] and a.seed == seed)
+        return all(a.name in done for a in arms(study) if a.dim == dim and a.seed == seed and not in_sweep(study, a))
 
     dims = tuple(p for p in study.dims if complete(p.dim, study.seeds[0]))
     if not dims:
@@ -171,7 +175,7 @@ def finished_part(out: Path, study: StudyConfig) -> StudyConfig:
             break
         seeds.append(seed)
     sweep_done = set(study.sweep_seeds) <= set(seeds) and all(
-        a.name in done for a in arms(study) if a.dim in {p.dim for p in dims} and a.lr != lr0[a.dim])
+        a.name in done for a in arms(study) if a.dim in {p.dim for p in dims} and in_sweep(study, a))
     return replace(study, dims=dims, seeds=tuple(seeds), lrs=study.lrs if sweep_done else ())
 
 
@@ -181,11 +185,7 @@ def report_finished(out: Path, study: StudyConfig, jobs: int = 1,
     training runs it holds; training goes on untouched (a study still training may run beside it)."""
     claim_folder(out, study)
     part = finished_part(out, study)
-    pending = [j for j in (eval_job(out, part, a, s, c) for a in evaluated(part) for s in part.shields
-                           for c in _part(part, a.dim).cells) if not j.done.exists()]
-    with ThreadPoolExecutor(max_workers=jobs) as pool:
-        for job, _ in zip(pending, pool.map(run_job, pending), strict=True):
-            on_done(f"done: {job.name}")
+    run_jobs(eval_jobs(out, part), jobs, on_done)
     return part, len(arms(part))
 
 
@@ -194,15 +194,13 @@ def training_order(study: StudyConfig) -> list[Arm]:
     recipe's learning rate under the first seed, then under the second, ...), the learning-rate sweep last, so that
     a study stopped part-way, as one that runs in legs is, holds whole seeds of the comparison rather than every
     seed of a few arms."""
-    lr0 = {p.dim: base_config(p).lr for p in study.dims}
     seed_rank = {s: k for k, s in enumerate(study.seeds)}
-    main = [a for a in arms(study) if a.lr == lr0[a.dim]]
-    sweep = [a for a in arms(study) if a.lr != lr0[a.dim]]
+    main = [a for a in arms(study) if not in_sweep(study, a)]
+    sweep = [a for a in arms(study) if in_sweep(study, a)]
     return sorted(main, key=lambda a: seed_rank[a.seed]) + sweep  # stable: dims and pred_steps keep their order
 
 
 def evaluated(study: StudyConfig) -> list[Arm]:
     """The arms evaluated: all of them with ``evaluate_sweep``, else those at their recipe's learning rate (the
     sweep answers claim 3 from the training curves)."""
-    lr0 = {p.dim: base_config(p).lr for p in study.dims}
-    return [a for a in arms(study) if study.evaluate_sweep or a.lr == lr0[a.dim]]
+    return [a for a in arms(study) if study.evaluate_sweep or not in_sweep(study, a)]

@@ -114,14 +114,16 @@ def test_finished_part_holds_whole_seeds_and_the_sweep_only_once_it_is_all_train
     with pytest.raises(StudyError, match="no dimension has finished training its first seed"):
         finished_part(out, study)
     order = training_order(study)
-    for arm in order[:3]:  # seed 0 whole, seed 1 half-way
-        (out / "runs" / arm.name).mkdir(parents=True)
-        (out / "runs" / arm.name / "done").write_text("{}")
+
+    def mark_trained(arms_):
+        for arm in arms_:
+            (out / "runs" / arm.name).mkdir(parents=True)
+            (out / "runs" / arm.name / "done").write_text("{}")
+
+    mark_trained(order[:3])  # seed 0 whole, seed 1 half-way
     part = finished_part(out, study)
     assert part.seeds == (0,) and part.lrs == () and [a.name for a in arms(part)] == [a.name for a in order[:2]]
-    for arm in order[3:]:
-        (out / "runs" / arm.name).mkdir(parents=True)
-        (out / "runs" / arm.name / "done").write_text("{}")
+    mark_trained(order[3:])
     assert finished_part(out, study) == study
 
 
