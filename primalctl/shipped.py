@@ -1,6 +1,7 @@
 """Where the shipped models live (``primalctl/models/shipped/primal-<dim>d-pred<N>.pt``, and
-``primal-<dim>d-pred<N>-heuristic.pt`` for those trained with heuristic channels, ``...-view<V>.pt`` for a view
-side other than the default one of their kind), and the recipes that trained them
+``primal-<dim>d-pred<N>-heuristic.pt`` for those trained with heuristic channels, ``...-intent.pt`` for those that
+observe the neighbours' intentions, ``...-view<V>.pt`` for a view side other than the default one of their kind),
+and the recipes that trained them
 (``primalctl/models/recipes/``), without importing torch."""
 
 from __future__ import annotations
@@ -14,15 +15,16 @@ SHIPPED_DIR = Path(__file__).resolve().parent / "models" / "shipped"
 DEFAULT_VIEW = {2: 11, 3: 7}  # the view side of the shipped models whose names carry none
 
 
-def shipped_model_path(dim: int, pred_step: int, heuristic: bool = False, view: int | None = None) -> Path:
-    suffix = f"-view{view}" if view is not None and view != DEFAULT_VIEW.get(dim) else ""
+def shipped_model_path(dim: int, pred_step: int, heuristic: bool = False, view: int | None = None,
+                       intent: bool = False) -> Path:
+    suffix = ("-intent" if intent else "") + (f"-view{view}" if view is not None and view != DEFAULT_VIEW.get(dim) else "")
     return SHIPPED_DIR / f"primal-{dim}d-pred{pred_step}{'-heuristic' if heuristic else ''}{suffix}.pt"
 
 
 # the shipped model eval runs under PRIMAL's own test (--shield none) when no model option is given, per
-# dimension: (pred_step, heuristic, view side: None the default one) of the best decentralised model on validation
-# worlds (docs/results.md, "PRIMAL's own test"); a dimension not listed uses the shielded default's model
-UNSHIELDED_DEFAULTS: dict[int, tuple[int, bool, int | None]] = {2: (2, True, None), 3: (2, True, 11)}
+# dimension: the file of the best decentralised model on validation worlds (docs/results.md, "PRIMAL's own test"),
+# run as a --checkpoint would be; a dimension not listed uses the shielded default's model
+UNSHIELDED_DEFAULTS: dict[int, str] = {2: "primal-2d-pred2-heuristic.pt", 3: "primal-3d-pred2-heuristic-view11.pt"}
 
 
 RECIPES_DIR = Path(__file__).resolve().parent / "models" / "recipes"

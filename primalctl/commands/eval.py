@@ -221,7 +221,7 @@ def eval_cmd(
     model = model.for_protocol(cells, unshielded)  # PRIMAL's test: the shipped model chosen for it
     plan_outputs(out, save_paths, animate, workers)
     inference = Inference(**{"device": "auto", **given, "policy": policy,  # dim: policy_for takes the worlds' one
-                             "checkpoint": None if checkpoint is None else str(checkpoint),
+                             "checkpoint": model.checkpoint,  # the one given, or chosen for PRIMAL's test
                              "pred_step": model.pred_step, "heuristic": model.heuristic, "view": model.view})
     factory, built = policy_for(inference, cells)  # the worlds' dimension; every option checked
     if note:

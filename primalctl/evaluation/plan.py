@@ -30,7 +30,8 @@ def plan_outputs(out: Path, save_paths: Path | None, animate: int, workers: int)
 class ModelChoice:
     """eval's --dim, --pred-step, --heuristic and --view once a --checkpoint has filled in those left out (None:
     the option's own default). ``dim_from`` names what set ``dim``: the checkpoint, '--dim', or None.
-    ``shipped_default``: the model is the shipped one and no option chose which (``for_protocol`` may pick it)."""
+    ``shipped_default``: the model is the shipped one and no option chose which (``for_protocol`` may pick it).
+    ``checkpoint``: the model's file where one was given or chosen (None: the shipped model the options name)."""
 
     dim: int | None
     pred_step: int
@@ -38,18 +39,18 @@ class ModelChoice:
     view: int | None
     dim_from: str | None
     shipped_default: bool = False
+    checkpoint: str | None = None
 
     def for_protocol(self, cells: list[CellWorlds], unshielded: bool) -> ModelChoice:
         """Under PRIMAL's own test (``unshielded``), the shipped model chosen for it in the worlds' dimension
         (``shipped.UNSHIELDED_DEFAULTS``) in place of the shielded default's, where no option chose one."""
-        from primalctl.shipped import UNSHIELDED_DEFAULTS
+        from primalctl.shipped import SHIPPED_DIR, UNSHIELDED_DEFAULTS
 
         dims = {cw.cell.dim for cw in cells}
         dim = self.dim if self.dim is not None else (next(iter(dims)) if len(dims) == 1 else None)
         if not (self.shipped_default and unshielded and dim in UNSHIELDED_DEFAULTS):
             return self
-        pred_step, heuristic, view = UNSHIELDED_DEFAULTS[dim]
-        return replace(self, pred_step=pred_step, heuristic=heuristic, view=view, shipped_default=False)
+        return model_choice("model", SHIPPED_DIR / UNSHIELDED_DEFAULTS[dim], dim, None, None, None)
 
 
 def model_choice(kind: str, checkpoint: Path | None, dim: int | None, pred_step: int | None,
@@ -74,7 +75,7 @@ def model_choice(kind: str, checkpoint: Path | None, dim: int | None, pred_step:
         raise EvaluationError(f"{checkpoint} was trained {' '.join(t for _, t in clash.values())}, not {asked}; "
                               f"leave out {' and '.join(clash)} (eval reads {'them' if len(clash) > 1 else 'it'} "
                               "from the checkpoint) or give another checkpoint")
-    return ModelChoice(spec.dim, spec.pred_steps, heuristic, None, str(checkpoint))
+    return ModelChoice(spec.dim, spec.pred_steps, heuristic, None, str(checkpoint), checkpoint=str(checkpoint))
 
 
 def check_dimension(cells: list[CellWorlds], choice: ModelChoice) -> None:
