@@ -17,7 +17,8 @@ DEFAULT_VIEW = {2: 11, 3: 7}  # the view side of the shipped models whose names 
 
 def shipped_model_path(dim: int, pred_step: int, heuristic: bool = False, view: int | None = None,
                        intent: bool = False) -> Path:
-    suffix = ("-intent" if intent else "") + (f"-view{view}" if view is not None and view != DEFAULT_VIEW.get(dim) else "")
+    view_part = f"-view{view}" if view is not None and view != DEFAULT_VIEW.get(dim) else ""
+    suffix = ("-intent" if intent else "") + view_part
     return SHIPPED_DIR / f"primal-{dim}d-pred{pred_step}{'-heuristic' if heuristic else ''}{suffix}.pt"
 
 

@@ -218,6 +218,7 @@ def test_heuristic_flag_names_its_shipped_file_and_refuses_checkpoints_without_t
 
     assert shipped_model_path(2, 2, heuristic=True).name == "primal-2d-pred2-heuristic.pt"
     assert shipped_model_path(2, 2).name == "primal-2d-pred2.pt"
+    assert shipped_model_path(3, 2, True, 11, intent=True).name == "primal-3d-pred2-heuristic-intent-view11.pt"
     assert shipped_model_path(3, 0, heuristic=True).is_file()  # the 3D one with heuristic channels ships
     res = runner.invoke(app, ["eval", "--dim", "3", "--pred-step", "2", "--heuristic", "--agents", "2", "--size", "5",
                               "--out", str(tmp_path / "e")])

@@ -447,7 +447,8 @@ def test_every_shipped_model_is_small_inference_only_and_matches_its_name():
         assert payload["optimizer"] is None
         net, cfg = network_from(payload)
         spec = net.spec
-        assert path == shipped_model_path(spec.dim, spec.pred_steps, spec.heuristic, spec.view_size, spec.intent), path.name
+        named = shipped_model_path(spec.dim, spec.pred_steps, spec.heuristic, spec.view_size, spec.intent)
+        assert path == named, path.name
         assert cfg.model.preset == "small"
         assert observation_of(path) == spec  # what eval reads before it loads the network
 
