@@ -61,7 +61,8 @@ def model_choice(kind: str, checkpoint: Path | None, dim: int | None, pred_step:
     if kind != "model" or checkpoint is None:
         chosen = pred_step is not None or heuristic is not None or view is not None
         return ModelChoice(dim, 0 if pred_step is None else pred_step, heuristic, view,
-                           None if dim is None else "--dim", kind == "model" and not chosen)
+                           None if dim is None else "--dim", kind == "model" and not chosen,
+                           None if checkpoint is None else str(checkpoint))  # another policy refuses it
     spec = checkpoint_observation(checkpoint)
     given = {"--dim": (dim, spec.dim, f"for {spec.dim}D"),
              "--pred-step": (pred_step, spec.pred_steps, f"with pred_step {spec.pred_steps}"),

@@ -164,6 +164,7 @@ def test_two_workers_give_the_same_results(tmp_path):
      "--lacam-refine refines the plans of --shield lacam"),
     (["--agents", 4, "--size", 6, "--policy", "pibt", "--lacam-refine", -1], "--lacam-refine -1 must be between"),
     (["--agents", 4, "--size", 6, "--policy", "pibt", "--lacam-samples", 65], "--lacam-samples 65 must be between"),
+    (["--agents", 4, "--size", 6, "--policy", "pibt", "--checkpoint", "x.pt"], "--checkpoint is for --policy model"),
 ])
 def test_bad_input_gives_one_line(tmp_path, args, fragment):
     one_line_error(run_eval(*args, "--out", tmp_path / "e"), fragment)
