@@ -1,6 +1,6 @@
 dim: 2
 pred_step: 2
-prediction: boltzmann
+prediction: greedy
 model:
   preset: small
   conv1: 16
@@ -29,6 +29,8 @@ world:
   heuristic: true
   neighbour_goals: true
   intent: false
+  priority: false
+  clock: 0
   on_goal: 0.0
   goal_clip: 1.5
   collision_system: sequential
@@ -62,6 +64,7 @@ dagger_greedy: 1.0
 dagger_greedy_over: all
 replay_share: 0.0
 dagger_replan: on_deviation
+dagger_expert: odrm
 dagger_shield: none
 il_loss: ce
 il_focal_gamma: 0.0
