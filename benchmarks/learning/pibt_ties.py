@@ -19,8 +19,8 @@ A decentralised greedy policy that imitates a one-step expert can at best do wha
 agent acts on it step by step; `--shield none` (argmax, sequential) is such a policy.
 
 Usage: python benchmarks/learning/pibt_ties.py [--episodes 20] [--seed 5150] [--cells 10/0.2/16 20/0.2/64/4242 ...]
-       [--modes random action occupied phase clock labels] [--collision block_both sequential]
-(a cell's optional fourth field is its worlds' seed in place of --seed)
+       [--modes random action occupied phase clock labels] [--collision block_both sequential] [--dim 3]
+(a cell's optional fourth field is its worlds' seed in place of --seed; with --dim 3 a cell's side is a cube's)
 """
 
 from __future__ import annotations
@@ -82,6 +82,7 @@ def solved(world, mode: str, collision: str, seed: int) -> bool:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--episodes", type=int, default=20)
+    ap.add_argument("--dim", type=int, default=2, choices=[2, 3], help="2D worlds, or 3D cubes (eval --dim 3's)")
     ap.add_argument("--seed", type=int, default=5150, help="the worlds' seed: eval --seed's worlds of each cell")
     ap.add_argument("--cells", nargs="+", default=["10/0.2/16", "10/0.2/32", "20/0.2/64", "40/0.2/64", "10/0.3/8"])
     ap.add_argument("--modes", nargs="+", default=list(MODES), choices=MODES)
@@ -94,7 +95,7 @@ def main() -> None:
         for mode in args.modes:
             row = []
             for side, density, agents, seed in cells:
-                worlds = generated_cell(2, int(side), float(density), int(agents), args.episodes, int(seed)).worlds
+                worlds = generated_cell(args.dim, int(side), float(density), int(agents), args.episodes, int(seed)).worlds
                 row.append(sum(solved(w, mode, collision, int(seed) + k) for k, w in enumerate(worlds)))
             mean = 100 * np.mean(row) / args.episodes
             print(f"{collision:10s} {mode:8s} {' '.join(f'{r:3d}' for r in row)}  mean {mean:.0f}%", flush=True)
