@@ -95,7 +95,8 @@ def main() -> None:
         for mode in args.modes:
             row = []
             for side, density, agents, seed in cells:
-                worlds = generated_cell(args.dim, int(side), float(density), int(agents), args.episodes, int(seed)).worlds
+                cell = generated_cell(args.dim, int(side), float(density), int(agents), args.episodes, int(seed))
+                worlds = cell.worlds
                 row.append(sum(solved(w, mode, collision, int(seed) + k) for k, w in enumerate(worlds)))
             mean = 100 * np.mean(row) / args.episodes
             print(f"{collision:10s} {mode:8s} {' '.join(f'{r:3d}' for r in row)}  mean {mean:.0f}%", flush=True)
